@@ -1,0 +1,158 @@
+# vvs - GNU make build.  `make help` lists the targets.
+#
+# Knobs: CROSS_COMPILE=aarch64-linux-gnu-  CC=clang  VVS_REAL=float|double
+#        DEBUG=1  SAN=1 (ASan+UBSan)  EXEC="qemu-aarch64 -L ..." (run tests)
+#        BUILDDIR=build/...  WERROR=0
+CROSS_COMPILE ?=
+ifeq ($(origin CC),default)
+CC := $(CROSS_COMPILE)gcc
+endif
+ifeq ($(origin CXX),default)
+CXX := $(CROSS_COMPILE)g++
+endif
+ifeq ($(origin AR),default)
+AR := $(CROSS_COMPILE)ar
+endif
+VVS_REAL ?= double
+DEBUG ?= 0
+SAN ?= 0
+WERROR ?= 1
+EXEC ?=
+
+VVS_DIR := .
+include vvs.mk
+
+CCNAME := $(notdir $(firstword $(CC)))
+BUILDDIR ?= build/$(CCNAME)-$(VVS_REAL)$(if $(filter 1,$(SAN)),-san)$(if $(filter 1,$(DEBUG)),-dbg)
+
+WARN := -Wall -Wextra -pedantic -Wmissing-prototypes -Wconversion -Wdouble-promotion -Wshadow \
+        -Wstrict-prototypes -Wvla -Wundef
+ifeq ($(WERROR),1)
+WARN += -Werror
+endif
+OPT := $(if $(filter 1,$(DEBUG)),-O0 -g3,-O2 -g)
+SANFLAGS := $(if $(filter 1,$(SAN)),-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+CPPFLAGS += $(VVS_CFLAGS) -MMD -MP
+CFLAGS ?= $(OPT)
+CFLAGS += -std=c99 $(WARN) $(SANFLAGS) -ffp-contract=off
+CXXFLAGS ?= $(OPT)
+CXXFLAGS += -std=c++17 -Wall -Wextra -Wshadow $(if $(filter 1,$(WERROR)),-Werror) $(SANFLAGS) -ffp-contract=off
+LDFLAGS += $(SANFLAGS)
+LDLIBS += -lm
+
+LIB := $(BUILDDIR)/libvvs.a
+CORE_OBJ := $(patsubst ./src/%.c,$(BUILDDIR)/src/%.o,$(VVS_CORE_SRC))
+
+# Host side: file formats and CLI helpers (examples/common), the tool.
+HOST_SRC := $(sort $(wildcard examples/common/*.c))
+HOST_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(HOST_SRC))
+HOSTLIB := $(BUILDDIR)/libvvshost.a
+CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
+CLI := $(BUILDDIR)/vvs
+
+# Unit tests: one CMocka executable per tests/unit/test_*.c (C) or .cpp (C++, Eigen).
+TEST_C := $(sort $(wildcard tests/unit/test_*.c))
+TEST_CXX := $(sort $(wildcard tests/unit/test_*.cpp))
+TEST_SUPPORT := $(sort $(wildcard tests/support/*.c))
+TEST_SUPPORT_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(TEST_SUPPORT))
+TEST_BIN := $(patsubst tests/unit/%.c,$(BUILDDIR)/tests/%,$(TEST_C)) \
+            $(patsubst tests/unit/%.cpp,$(BUILDDIR)/tests/%,$(TEST_CXX))
+# Shell-driven tests of the tool (skipped under EXEC= cross runs).
+TEST_SH := $(if $(EXEC),,$(sort $(wildcard tests/cli/test_*.sh)))
+TEST_CPPFLAGS := -Itests/support -Iexamples/common -I/usr/include/eigen3
+TEST_LIBS := -lcmocka -lm
+
+.PHONY: all lib test check demo examples clean help deps deps-test install sizes stack lint
+all: lib $(CLI)
+lib: $(LIB)
+examples: $(CLI)
+
+$(BUILDDIR)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILDDIR)/src/%.o: src/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(LIB): $(CORE_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(AR) rcs $@ $^
+$(HOSTLIB): $(HOST_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(AR) rcs $@ $^
+$(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) -o $@
+
+$(BUILDDIR)/tests/%: tests/unit/%.c $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CFLAGS) -Wno-missing-prototypes $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
+$(BUILDDIR)/tests/%: tests/unit/%.cpp $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CXX) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CXXFLAGS) $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
+$(BUILDDIR)/tests/%.o: tests/support/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+# Run every unit test; the summary line is the plain "N passed, N failed".
+test: $(TEST_BIN) $(CLI)
+	@pass=0; fail=0; failed=""; \
+	for t in $(TEST_BIN); do \
+	  echo "== $$t"; \
+	  if VVS_CLI=$(CLI) VVS_BUILDDIR=$(BUILDDIR) $(EXEC) $$t; then pass=$$((pass+1)); \
+	  else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
+	done; \
+	for t in $(TEST_SH); do \
+	  echo "== $$t"; \
+	  if VVS_CLI=$(CLI) VVS_BUILDDIR=$(BUILDDIR) VVS_REAL=$(VVS_REAL) sh $$t; then pass=$$((pass+1)); \
+	  else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
+	done; \
+	echo "tests ($(BUILDDIR)): $$pass passed, $$fail failed"; \
+	[ $$fail -eq 0 ] || { echo "FAILED:$$failed"; exit 1; }
+
+# The main job on built-in synthetic data: needs only a C compiler.
+demo: $(CLI)
+	$(CLI) demo
+
+# Debian packages the test suite needs (installed when missing; root on Debian).
+TEST_PKGS := libcmocka-dev libeigen3-dev python3-opencv clang g++
+deps-test:
+	@missing=""; for p in $(TEST_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	fi
+
+# The whole suite: both precisions, gcc and clang, sanitizers.
+check: deps-test
+	$(MAKE) test VVS_REAL=double
+	$(MAKE) test VVS_REAL=float
+	$(MAKE) test VVS_REAL=double CC=clang CXX=clang++
+	$(MAKE) test VVS_REAL=float CC=clang CXX=clang++
+	$(MAKE) test VVS_REAL=double SAN=1
+	$(MAKE) test VVS_REAL=float SAN=1 CC=clang CXX=clang++
+	$(MAKE) demo
+	sh tests/check_noheap.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
+	@echo "check: all passed"
+
+install: lib
+	install -d $(DESTDIR)$(PREFIX)/include/vvs $(DESTDIR)$(PREFIX)/lib
+	install -m 644 include/vvs.h include/vvs.hpp $(DESTDIR)$(PREFIX)/include/
+	install -m 644 include/vvs/*.h $(DESTDIR)$(PREFIX)/include/vvs/
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
+PREFIX ?= /usr/local
+
+clean:
+	rm -rf build
+
+help:
+	@echo "make demo      build with only a C compiler and run the synthetic calibration + pose demo"
+	@echo "make check     install test packages if missing, run the whole suite (both precisions, gcc+clang, ASan/UBSan)"
+	@echo "make test      build and run the unit tests for one configuration (VVS_REAL=, CC=, SAN=)"
+	@echo "make lib       build $(LIB)"
+	@echo "make all       library and the vvs tool"
+	@echo "make install   install headers and library under PREFIX=$(PREFIX)"
+	@echo "make clean     remove build/"
+
+-include $(CORE_OBJ:.o=.d) $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d)

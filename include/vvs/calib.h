@@ -1,0 +1,59 @@
+/* vvs/calib.h - multi-image calibration by virtual visual servoing.
+ *
+ * Theory.  n views share the l free intrinsics; each has its own pose, so
+ * there are 6n + l unknowns (eq. 8-10).  The interaction matrix is block
+ * sparse: view i only touches its own 6 pose columns and the l shared ones.
+ * The normal equations are accumulated view by view into a 6x6 block A_i, a
+ * 6xl block B_i and a shared lxl block C; the pose blocks are eliminated
+ * (Schur complement S = C - sum B_i^T A_i^-1 B_i), the intrinsics step solved
+ * from S and each pose step back-substituted.  Time and memory are linear in
+ * the number of views; the 2N x (6n + l) matrix is never formed.
+ *
+ * Memory: the caller provides a workspace of VVS_CALIB_WORK_LEN(views)
+ * reals (an integer constant expression, so a file-scope static array works).
+ */
+#ifndef VVS_CALIB_H
+#define VVS_CALIB_H
+
+#include "vvs/solve.h"
+#include "vvs/se3.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One view: a caller array of correspondences. */
+typedef struct vvs_view {
+    const vvs_point *pts;
+    int32_t n;
+} vvs_view;
+
+#define VVS_CALIB_WORK_PER_VIEW 120 /* reals per view */
+#define VVS_CALIB_WORK_FIXED 64     /* reals */
+#define VVS_CALIB_WORK_LEN(views) ((size_t)(views) * VVS_CALIB_WORK_PER_VIEW + VVS_CALIB_WORK_FIXED)
+
+/* Multi-image calibration from initial intrinsics *cam and poses[nviews]
+ * (both receive the result on success, untouched on failure).
+ * vrep (may be NULL) receives nviews per-view reports. */
+vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+                        const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
+                        vvs_report *rep, vvs_view_report *vrep);
+
+/* Linear initialisation with no guess.  cam->model, cam->width and
+ * cam->height must be set (width/height give the principal point fallback).
+ * Planar target: per-view homographies and Zhang's closed form (3+ views;
+ * with 1-2 views the principal point is the image centre).  Non-planar
+ * target: DLT of the first view (6+ points) for the intrinsics.  Then each
+ * view's pose from its homography / DLT.  Distortion starts at zero. */
+vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses);
+
+/* vvs_calib_init then vvs_calib_solve (fix and tie_aspect from opts). */
+vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+                      const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
+                      vvs_report *rep, vvs_view_report *vrep);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VVS_CALIB_H */

@@ -1,0 +1,114 @@
+/* vvs/camera.h - camera models: projection, derivatives, distort/undistort.
+ *
+ * Theory.  A point Xc = (X, Y, Z) in the camera frame (Z > 0, metres)
+ * projects to normalised coordinates x = X/Z, y = Y/Z (eq. 11) and then to
+ * pixels (u, v) by one of four models.  The parameter vector p[] always
+ * starts with px, py (pixels per unit of x, y), u0, v0 (pixels); the rest
+ * depends on the model:
+ *
+ * - VVS_MODEL_PERSPECTIVE  u = u0 + px x,  v = v0 + py y                (eq. 19)
+ * - VVS_MODEL_RADIAL       the paper's model: u = u0 + px x + Kd r2 u~,
+ *                          v = v0 + py y + Kd r2 v~, where u~ = u - u0,
+ *                          v~ = v - v0, r2 = u~^2 + v~^2 are taken at the
+ *                          OBSERVED pixel (eq. 12-13, 18, appendix C). Kd is
+ *                          in 1/pixel^2.  p = [px py u0 v0 Kd].
+ * - VVS_MODEL_WENG         radial plus Weng's decentering and thin prism
+ *                          terms (appendix A), also at the observed pixel:
+ *                          du = Kd r2 u~ + (g1+g3) u~^2 + g4 u~v~ + g1 v~^2
+ *                          dv = Kd r2 v~ + g2 u~^2 + g3 u~v~ + (g2+g4) v~^2
+ *                          p = [px py u0 v0 Kd g1 g2 g3 g4].  (The paper's
+ *                          eq. 20 prints (g1+g2) for (g1+g3) and swaps the
+ *                          du/dv0 and dv/du0 rows of eq. 21; this form is the
+ *                          one consistent with eq. 21's g columns and with
+ *                          Weng 1992, and it is checked by finite differences.)
+ * - VVS_MODEL_BROWN        OpenCV's forward model on normalised coordinates:
+ *                          r2 = x^2 + y^2, k = 1 + k1 r2 + k2 r2^2 + k3 r2^3,
+ *                          xd = x k + 2 p1 x y + p2 (r2 + 2 x^2),
+ *                          yd = y k + p1 (r2 + 2 y^2) + 2 p2 x y,
+ *                          u = u0 + px xd, v = v0 + py yd.
+ *                          p = [px py u0 v0 k1 k2 p1 p2 k3] (OpenCV's
+ *                          fx fy cx cy and distCoeffs order k1 k2 p1 p2 k3).
+ *
+ * The RADIAL and WENG models map an observed pixel to the ideal one in
+ * closed form (undistort is exact, distort iterates); BROWN maps ideal to
+ * observed in closed form (distort is exact, undistort iterates).
+ */
+#ifndef VVS_CAMERA_H
+#define VVS_CAMERA_H
+
+#include "vvs/types.h"
+#include "vvs/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vvs_model {
+    VVS_MODEL_PERSPECTIVE = 0,
+    VVS_MODEL_RADIAL = 1,
+    VVS_MODEL_WENG = 2,
+    VVS_MODEL_BROWN = 3
+} vvs_model;
+
+#define VVS_MODEL_COUNT 4
+#define VVS_CAM_MAX_PARAMS 9
+
+/* Indices into vvs_camera.p */
+enum vvs_param {
+    VVS_P_PX = 0, VVS_P_PY = 1, VVS_P_U0 = 2, VVS_P_V0 = 3,
+    VVS_P_KD = 4, /* radial, weng */
+    VVS_P_G1 = 5, VVS_P_G2 = 6, VVS_P_G3 = 7, VVS_P_G4 = 8, /* weng */
+    VVS_P_K1 = 4, VVS_P_K2 = 5, VVS_P_P1 = 6, VVS_P_P2 = 7, VVS_P_K3 = 8 /* brown */
+};
+
+typedef struct vvs_camera {
+    vvs_model model;
+    int32_t width, height;         /* pixels; 0 when unknown (informational) */
+    vvs_real p[VVS_CAM_MAX_PARAMS]; /* see the theory above; unused tail is 0 */
+} vvs_camera;
+
+/* Number of parameters of a model (4, 5, 9, 9), 0 for an unknown model. */
+int32_t vvs_model_nparams(vvs_model model);
+/* "perspective", "radial", "weng", "brown"; "?" for an unknown model. */
+const char *vvs_model_name(vvs_model model);
+/* Name of parameter i of a model ("px", "Kd", "k1", ...), "?" if none. */
+const char *vvs_param_name(vvs_model model, int32_t i);
+
+/* A camera of the given model and size, zero distortion. */
+vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, vvs_real px, vvs_real py,
+                        vvs_real u0, vvs_real v0);
+
+/* VVS_OK when the model is known, parameters are finite and px, py > 0. */
+vvs_err vvs_camera_check(const vvs_camera *cam);
+
+/* Modelled pixel of normalised coordinates xn (= X/Z, Y/Z).
+ * obs: the observed pixel, required by RADIAL and WENG (their distortion is
+ * evaluated there), ignored (may be NULL) by PERSPECTIVE and BROWN.
+ * d_xn (may be NULL): d pix / d xn, 2x2.
+ * d_p  (may be NULL): d pix / d p, 2 x vvs_model_nparams(model). */
+vvs_err vvs_camera_project_norm(const vvs_camera *cam, const vvs_vec2 *xn, const vvs_vec2 *obs,
+                                vvs_vec2 *pix, vvs_real d_xn[2][2],
+                                vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
+
+/* Modelled pixel of a camera-frame point; VVS_ERR_BEHIND_CAMERA if Z <= 0. */
+vvs_err vvs_camera_project(const vvs_camera *cam, const vvs_vec3 *Xc, const vvs_vec2 *obs,
+                           vvs_vec2 *pix);
+
+/* Interaction matrix of a point feature (eq. 14-18): d pix / d V (2x6, V the
+ * camera twist) in H[.][0..5] and d pix / d p in H[.][6..6+nparams-1]. */
+vvs_err vvs_camera_point_jacobian(const vvs_camera *cam, const vvs_vec3 *Xc, const vvs_vec2 *obs,
+                                  vvs_vec2 *pix, vvs_real H[2][6 + VVS_CAM_MAX_PARAMS]);
+
+/* Observed (distorted) pixel -> ideal normalised coordinates. */
+vvs_err vvs_camera_undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn);
+
+/* Ideal normalised coordinates -> observed pixel (the pixel that the model
+ * maps exactly onto xn).  Iterative for RADIAL/WENG: VVS_ERR_NO_CONVERGENCE
+ * if the distortion is too strong there to invert. */
+vvs_err vvs_camera_distort(const vvs_camera *cam, const vvs_vec2 *xn, vvs_vec2 *pix);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VVS_CAMERA_H */

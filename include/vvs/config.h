@@ -1,0 +1,48 @@
+/* vvs/config.h - compile-time options and capacities.
+ *
+ * Every option has a default here; override with -DNAME=value or collect the
+ * overrides in a header named by -DVVS_CONFIG_FILE="my_vvs_config.h".
+ * Inconsistent settings stop the build.
+ */
+#ifndef VVS_CONFIG_H
+#define VVS_CONFIG_H
+
+#ifdef VVS_CONFIG_FILE
+#include VVS_CONFIG_FILE
+#endif
+
+/* Precision of vvs_real: define VVS_USE_FLOAT for float, default double. */
+#if defined(VVS_USE_FLOAT) && defined(VVS_USE_DOUBLE)
+#error "vvs: define at most one of VVS_USE_FLOAT and VVS_USE_DOUBLE"
+#endif
+
+/* Largest number of views one calibration may hold (sizes no static array:
+ * the calibration workspace is caller-provided, see VVS_CALIB_WORK_LEN). It
+ * bounds the view count accepted so index arithmetic cannot overflow. */
+#ifndef VVS_MAX_VIEWS
+#define VVS_MAX_VIEWS 256
+#endif
+
+/* Largest number of points accepted in one view.  The solvers keep no
+ * per-point storage (they accumulate normal equations), so this only bounds
+ * the loops and the accumulated sums; the host readers use it as capacity. */
+#ifndef VVS_MAX_POINTS
+#define VVS_MAX_POINTS 4096
+#endif
+
+/* Default iteration budget of the solvers. */
+#ifndef VVS_DEFAULT_MAX_ITER
+#define VVS_DEFAULT_MAX_ITER 200
+#endif
+
+#if VVS_MAX_VIEWS < 1 || VVS_MAX_VIEWS > 100000
+#error "vvs: VVS_MAX_VIEWS must be in [1, 100000]"
+#endif
+#if VVS_MAX_POINTS < 4 || VVS_MAX_POINTS > 10000000
+#error "vvs: VVS_MAX_POINTS must be in [4, 10000000]"
+#endif
+#if VVS_DEFAULT_MAX_ITER < 1
+#error "vvs: VVS_DEFAULT_MAX_ITER must be positive"
+#endif
+
+#endif /* VVS_CONFIG_H */

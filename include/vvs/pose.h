@@ -1,0 +1,53 @@
+/* vvs/pose.h - pose (and one-image calibration) by virtual visual servoing.
+ *
+ * Memory: nothing is stored per point; the normal equations are accumulated
+ * point by point, so the RAM a pose solve needs is the caller's point array
+ * (sizeof(vvs_point) = 5 reals per point) plus a fixed stack frame (see
+ * `make stack`).  On any error the caller's pose and camera are left
+ * untouched; the report is always written when non-NULL.
+ */
+#ifndef VVS_POSE_H
+#define VVS_POSE_H
+
+#include "vvs/solve.h"
+#include "vvs/se3.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Pose with known intrinsics (6 unknowns) from an initial guess in *pose.
+ * Needs n >= 4 (>= 3 gives 6 equations but no redundancy: refused).
+ * opts may be NULL (defaults); opts->fix and tie_aspect are ignored. */
+vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                       const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
+
+/* Pose and intrinsics from one image (6 + l unknowns): *cam and *pose are the
+ * initial guess and receive the result.  opts->fix selects the parameters
+ * held fixed (e.g. the distortion of a planar target seen once). */
+vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
+                         const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
+
+/* Linear initial pose with no guess: homography decomposition for planar
+ * targets (n >= 4), DLT for non-planar ones (n >= 6), on pixels undistorted
+ * by cam.  For a planar target *alt receives the other minimum of the planar
+ * ambiguity (may be NULL).  *planar (may be NULL) says which method ran. */
+vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vvs_pose *pose,
+                      vvs_pose *alt, int32_t *planar);
+
+/* Pose with no guess: vvs_pose_init, then VVS from each candidate; keeps the
+ * best.  *ambiguity (may be NULL) receives RMS(best) / RMS(second) for
+ * planar targets (near 1: the two minima cannot be told apart), 0 otherwise. */
+vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
+                          vvs_real *ambiguity);
+
+/* Reprojection error statistics of pts under cam and pose. */
+vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
+                         int32_t n, vvs_err_stats *st);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VVS_POSE_H */

@@ -1,0 +1,17 @@
+#!/bin/sh
+# Fails if a core object references an allocator or any symbol outside the
+# allow-list of libm / string functions (nm -u on the static libraries).
+set -eu
+allow='^(sqrt|sqrtf|fabs|fabsf|sin|sinf|cos|cosf|atan2|atan2f|acos|acosf|asin|asinf|floor|floorf|ceil|ceilf|exp|expf|log|logf|pow|powf|memcpy|memset|memmove|strcmp|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_)$'
+status=0
+for lib in "$@"; do
+  [ -f "$lib" ] || { echo "check_noheap: missing $lib"; exit 1; }
+  bad=$(nm -u "$lib" 2>/dev/null | awk '{print $NF}' | grep -v ':$' | sort -u | grep -Ev "$allow" || true)
+  # symbols defined inside the library itself are not external
+  defined=$(nm --defined-only "$lib" 2>/dev/null | awk 'NF==3{print $3}' | sort -u)
+  ext=""
+  for s in $bad; do echo "$defined" | grep -qx "$s" || ext="$ext $s"; done
+  if [ -n "$ext" ]; then echo "check_noheap: $lib references:$ext"; status=1;
+  else echo "check_noheap: $lib references only the allow-list"; fi
+done
+exit $status
