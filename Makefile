@@ -62,6 +62,12 @@ TEST_SH := $(if $(EXEC),,$(sort $(wildcard tests/cli/test_*.sh)))
 TEST_CPPFLAGS := -Itests/support -Iexamples/common -I/usr/include/eigen3
 TEST_LIBS := -lcmocka -lm
 
+# Module fragments (ports, firmware, cross checks, benchmarks) add their own
+# rules and may append to TEST_BIN, TEST_SH and CHECK_EXTRA (targets that
+# `make check` runs after the host suites).
+CHECK_EXTRA :=
+-include $(sort $(wildcard mk/*.mk))
+
 .PHONY: all lib test check demo examples clean help deps deps-test install sizes stack lint
 all: lib $(CLI)
 lib: $(LIB)
@@ -133,6 +139,7 @@ check: deps-test
 	$(MAKE) test VVS_REAL=double SAN=1
 	$(MAKE) test VVS_REAL=float SAN=1 CC=clang CXX=clang++
 	$(MAKE) demo
+	$(if $(strip $(CHECK_EXTRA)),$(MAKE) $(CHECK_EXTRA))
 	sh tests/check_noheap.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
 	@echo "check: all passed"
 
