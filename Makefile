@@ -31,7 +31,11 @@ ifeq ($(WERROR),1)
 WARN += -Werror
 endif
 OPT := $(if $(filter 1,$(DEBUG)),-O0 -g3,-O2 -g)
-SANFLAGS := $(if $(filter 1,$(SAN)),-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+ifeq ($(SAN),1)
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+else
+SANFLAGS :=
+endif
 CPPFLAGS += $(VVS_CFLAGS) -MMD -MP
 CFLAGS ?= $(OPT)
 CFLAGS += -std=c99 $(WARN) $(SANFLAGS) -ffp-contract=off

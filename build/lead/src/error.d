@@ -1,0 +1,2 @@
+build/lead/src/error.o: src/error.c include/vvs/error.h
+include/vvs/error.h:

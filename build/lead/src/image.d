@@ -1,0 +1,4 @@
+build/lead/src/image.o: src/image.c include/vvs/image.h \
+ include/vvs/error.h
+include/vvs/image.h:
+include/vvs/error.h:

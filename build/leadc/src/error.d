@@ -1,0 +1,3 @@
+build/leadc/src/error.o: src/error.c include/vvs/error.h
+
+include/vvs/error.h:

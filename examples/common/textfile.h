@@ -1,0 +1,30 @@
+/* textfile.h - read a whole text file into memory (host side).
+ *
+ * The parsers work on a buffer, not a FILE, so tests and fuzz targets feed
+ * them strings directly and a line of any length is handled.
+ */
+#ifndef VVS_TEXTFILE_H
+#define VVS_TEXTFILE_H
+
+#include <stddef.h>
+#include "diag.h"
+#include "vvs/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Largest file read (bytes): far above any correspondence or camera file,
+ * low enough that a wrong path (a disk image...) fails fast. */
+#define TEXTFILE_MAX_BYTES ((size_t)1 << 30)
+
+/* Read path ("-" reads stdin) into a malloc'd, NUL-terminated buffer that the
+ * caller frees; *len excludes the terminator.  VVS_ERR_IO or
+ * VVS_ERR_CAPACITY with d filled on failure (*text is then NULL). */
+vvs_err textfile_read(const char *path, char **text, size_t *len, diag *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VVS_TEXTFILE_H */

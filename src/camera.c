@@ -1,0 +1,203 @@
+/* camera.c - model table and the model-independent camera functions. */
+#include <string.h>
+#include "vvs/camera.h"
+#include "camera_models.h"
+#include "vmath.h"
+
+static const char *const param_names[VVS_MODEL_COUNT][VVS_CAM_MAX_PARAMS] = {
+    {"px", "py", "u0", "v0", NULL, NULL, NULL, NULL, NULL},
+    {"px", "py", "u0", "v0", "Kd", NULL, NULL, NULL, NULL},
+    {"px", "py", "u0", "v0", "Kd", "g1", "g2", "g3", "g4"},
+    {"px", "py", "u0", "v0", "k1", "k2", "p1", "p2", "k3"},
+};
+static const int32_t model_nparams[VVS_MODEL_COUNT] = {4, 5, 9, 9};
+static const char *const model_names[VVS_MODEL_COUNT] = {"perspective", "radial", "weng", "brown"};
+
+static int model_ok(vvs_model m) { return (int)m >= 0 && (int)m < VVS_MODEL_COUNT; }
+
+int32_t vvs_model_nparams(vvs_model model) { return model_ok(model) ? model_nparams[model] : 0; }
+
+const char *vvs_model_name(vvs_model model) { return model_ok(model) ? model_names[model] : "?"; }
+
+const char *vvs_param_name(vvs_model model, int32_t i)
+{
+    if (!model_ok(model) || i < 0 || i >= VVS_CAM_MAX_PARAMS || !param_names[model][i])
+        return "?";
+    return param_names[model][i];
+}
+
+vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, vvs_real px, vvs_real py, vvs_real u0,
+                        vvs_real v0)
+{
+    vvs_camera c;
+    vvs_err e;
+    if (!cam)
+        return VVS_ERR_INVALID;
+    memset(&c, 0, sizeof c);
+    c.model = model;
+    c.p[VVS_P_PX] = px;
+    c.p[VVS_P_PY] = py;
+    c.p[VVS_P_U0] = u0;
+    c.p[VVS_P_V0] = v0;
+    e = vvs_camera_check(&c);
+    if (e != VVS_OK)
+        return e;
+    *cam = c;
+    return VVS_OK;
+}
+
+vvs_err vvs_camera_check(const vvs_camera *cam)
+{
+    int32_t i;
+    if (!cam || !model_ok(cam->model))
+        return VVS_ERR_INVALID;
+    for (i = 0; i < VVS_CAM_MAX_PARAMS; i++)
+        if (!vvs__finite(cam->p[i]))
+            return VVS_ERR_NONFINITE;
+    if (!(cam->p[VVS_P_PX] > VVS_R(0.0)) || !(cam->p[VVS_P_PY] > VVS_R(0.0)))
+        return VVS_ERR_INVALID;
+    if (cam->width < 0 || cam->height < 0)
+        return VVS_ERR_INVALID;
+    return VVS_OK;
+}
+
+/* The kernels; inputs already validated. */
+static void project_norm(const vvs_camera *cam, const vvs_vec2 *xn, const vvs_vec2 *obs,
+                         vvs_vec2 *pix, vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS])
+{
+    switch (cam->model) {
+    case VVS_MODEL_RADIAL:
+    case VVS_MODEL_WENG:
+        vvs__radial_project(cam->model, cam->p, xn, obs, pix, d_xn, d_p);
+        break;
+    case VVS_MODEL_BROWN:
+        vvs__brown_project(cam->p, xn, pix, d_xn, d_p);
+        break;
+    case VVS_MODEL_PERSPECTIVE:
+    default:
+        vvs__persp_project(cam->p, xn, pix, d_xn, d_p);
+        break;
+    }
+}
+
+static int needs_obs(vvs_model m) { return m == VVS_MODEL_RADIAL || m == VVS_MODEL_WENG; }
+
+vvs_err vvs_camera_project_norm(const vvs_camera *cam, const vvs_vec2 *xn, const vvs_vec2 *obs,
+                                vvs_vec2 *pix, vvs_real d_xn[2][2],
+                                vvs_real d_p[2][VVS_CAM_MAX_PARAMS])
+{
+    vvs_err e = vvs_camera_check(cam);
+    if (e != VVS_OK)
+        return e;
+    if (!xn || !pix || (needs_obs(cam->model) && !obs))
+        return VVS_ERR_INVALID;
+    if (!vvs__finite(xn->x) || !vvs__finite(xn->y) ||
+        (obs && (!vvs__finite(obs->x) || !vvs__finite(obs->y))))
+        return VVS_ERR_NONFINITE;
+    project_norm(cam, xn, obs, pix, d_xn, d_p);
+    return VVS_OK;
+}
+
+vvs_err vvs_camera_project(const vvs_camera *cam, const vvs_vec3 *Xc, const vvs_vec2 *obs,
+                           vvs_vec2 *pix)
+{
+    vvs_vec2 xn;
+    if (!Xc)
+        return VVS_ERR_INVALID;
+    if (!vvs__finite(Xc->x) || !vvs__finite(Xc->y) || !vvs__finite(Xc->z))
+        return VVS_ERR_NONFINITE;
+    if (!(Xc->z > VVS_R(0.0)))
+        return VVS_ERR_BEHIND_CAMERA;
+    xn.x = Xc->x / Xc->z;
+    xn.y = Xc->y / Xc->z;
+    return vvs_camera_project_norm(cam, &xn, obs, pix, NULL, NULL);
+}
+
+vvs_err vvs_camera_point_jacobian(const vvs_camera *cam, const vvs_vec3 *Xc, const vvs_vec2 *obs,
+                                  vvs_vec2 *pix, vvs_real H[2][6 + VVS_CAM_MAX_PARAMS])
+{
+    vvs_vec2 xn;
+    vvs_real dxn[2][2], dp[2][VVS_CAM_MAX_PARAMS], L[2][6], iz;
+    int32_t i, j, np;
+    vvs_err e;
+    if (!Xc || !H)
+        return VVS_ERR_INVALID;
+    if (!vvs__finite(Xc->x) || !vvs__finite(Xc->y) || !vvs__finite(Xc->z))
+        return VVS_ERR_NONFINITE;
+    if (!(Xc->z > VVS_R(0.0)))
+        return VVS_ERR_BEHIND_CAMERA;
+    iz = VVS_R(1.0) / Xc->z;
+    xn.x = Xc->x * iz;
+    xn.y = Xc->y * iz;
+    e = vvs_camera_project_norm(cam, &xn, obs, pix, dxn, dp);
+    if (e != VVS_OK)
+        return e;
+    /* L_p of eq. 17 */
+    L[0][0] = -iz;
+    L[0][1] = VVS_R(0.0);
+    L[0][2] = xn.x * iz;
+    L[0][3] = xn.x * xn.y;
+    L[0][4] = -(VVS_R(1.0) + xn.x * xn.x);
+    L[0][5] = xn.y;
+    L[1][0] = VVS_R(0.0);
+    L[1][1] = -iz;
+    L[1][2] = xn.y * iz;
+    L[1][3] = VVS_R(1.0) + xn.y * xn.y;
+    L[1][4] = -xn.x * xn.y;
+    L[1][5] = -xn.x;
+    np = vvs_model_nparams(cam->model);
+    for (i = 0; i < 2; i++) {
+        for (j = 0; j < 6; j++)
+            H[i][j] = dxn[i][0] * L[0][j] + dxn[i][1] * L[1][j]; /* eq. 16 */
+        for (j = 0; j < VVS_CAM_MAX_PARAMS; j++)
+            H[i][6 + j] = j < np ? dp[i][j] : VVS_R(0.0);
+    }
+    return VVS_OK;
+}
+
+vvs_err vvs_camera_undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn)
+{
+    vvs_err e = vvs_camera_check(cam);
+    if (e != VVS_OK)
+        return e;
+    if (!pix || !xn)
+        return VVS_ERR_INVALID;
+    if (!vvs__finite(pix->x) || !vvs__finite(pix->y))
+        return VVS_ERR_NONFINITE;
+    switch (cam->model) {
+    case VVS_MODEL_RADIAL:
+    case VVS_MODEL_WENG:
+        vvs__radial_undistort(cam->model, cam->p, pix, xn);
+        return VVS_OK;
+    case VVS_MODEL_BROWN:
+        return vvs__brown_undistort(cam->p, pix, xn);
+    case VVS_MODEL_PERSPECTIVE:
+    default:
+        xn->x = (pix->x - cam->p[VVS_P_U0]) / cam->p[VVS_P_PX];
+        xn->y = (pix->y - cam->p[VVS_P_V0]) / cam->p[VVS_P_PY];
+        return VVS_OK;
+    }
+}
+
+vvs_err vvs_camera_distort(const vvs_camera *cam, const vvs_vec2 *xn, vvs_vec2 *pix)
+{
+    vvs_err e = vvs_camera_check(cam);
+    if (e != VVS_OK)
+        return e;
+    if (!pix || !xn)
+        return VVS_ERR_INVALID;
+    if (!vvs__finite(xn->x) || !vvs__finite(xn->y))
+        return VVS_ERR_NONFINITE;
+    switch (cam->model) {
+    case VVS_MODEL_RADIAL:
+    case VVS_MODEL_WENG:
+        return vvs__radial_distort(cam->model, cam->p, xn, pix);
+    case VVS_MODEL_BROWN:
+        vvs__brown_project(cam->p, xn, pix, NULL, NULL);
+        return VVS_OK;
+    case VVS_MODEL_PERSPECTIVE:
+    default:
+        vvs__persp_project(cam->p, xn, pix, NULL, NULL);
+        return VVS_OK;
+    }
+}

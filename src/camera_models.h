@@ -1,0 +1,22 @@
+/* camera_models.h - private: per-model projection kernels behind camera.c.
+ * p is the model's parameter vector (see vvs/camera.h); d_xn and d_p may be
+ * NULL; d_p has the model's parameter count of columns in use. */
+#ifndef VVS_CAMERA_MODELS_H
+#define VVS_CAMERA_MODELS_H
+
+#include "vvs/camera.h"
+
+void vvs__persp_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix,
+                        vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
+
+/* RADIAL (g terms ignored) and WENG: distortion evaluated at obs. */
+void vvs__radial_project(vvs_model model, const vvs_real *p, const vvs_vec2 *xn, const vvs_vec2 *obs,
+                         vvs_vec2 *pix, vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
+void vvs__radial_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn);
+vvs_err vvs__radial_distort(vvs_model model, const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix);
+
+void vvs__brown_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix, vvs_real d_xn[2][2],
+                        vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
+vvs_err vvs__brown_undistort(const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn);
+
+#endif
