@@ -135,6 +135,25 @@ vvs_err vvs__sym_eig(int32_t n, vvs_real *a, int32_t lda, vvs_real *w, vvs_real 
     return VVS_OK;
 }
 
+vvs_err vvs__null_vector(int32_t n, vvs_real *a, vvs_real *out)
+{
+    vvs_real w[12], V[144];
+    int32_t i, j;
+    if (n < 2 || n > 12)
+        return VVS_ERR_INVALID;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < i; j++)
+            a[i * n + j] = a[j * n + i];
+    if (vvs__sym_eig(n, a, n, w, V, n) != VVS_OK)
+        return VVS_ERR_NONFINITE;
+    /* a second (near) null direction: the data do not fix the solution */
+    if (!(w[n - 2] > w[0] * VVS_EPS * VVS_R(64.0)))
+        return VVS_ERR_DEGENERATE;
+    for (i = 0; i < n; i++)
+        out[i] = V[i * n + (n - 1)];
+    return VVS_OK;
+}
+
 vvs_real vvs__scaled_cond(int32_t n, const vvs_real *a, int32_t lda)
 {
     vvs_real s[VVS__LA_MAX], m[VVS__LA_MAX * VVS__LA_MAX], w[VVS__LA_MAX];

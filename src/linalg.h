@@ -26,6 +26,11 @@ vvs_err vvs__sym_eig(int32_t n, vvs_real *a, int32_t lda, vvs_real *w, vvs_real 
  * diagonal; VVS__REAL_MAX when singular.  a is not modified. */
 vvs_real vvs__scaled_cond(int32_t n, const vvs_real *a, int32_t lda);
 
+/* Unit eigenvector of the smallest eigenvalue of the symmetric n x n
+ * matrix a (upper triangle used, a destroyed, n <= 12).  VVS_ERR_DEGENERATE
+ * when the null space is (numerically) more than one-dimensional. */
+vvs_err vvs__null_vector(int32_t n, vvs_real *a, vvs_real *out);
+
 /* 3x3 helpers */
 void vvs__mat3_mul(const vvs_mat3 *a, const vvs_mat3 *b, vvs_mat3 *out);
 void vvs__mat3_transpose(const vvs_mat3 *a, vvs_mat3 *out);

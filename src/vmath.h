@@ -15,6 +15,7 @@ static inline vvs_real vvs__acos(vvs_real x) { return acosf(x); }
 static inline vvs_real vvs__asin(vvs_real x) { return asinf(x); }
 #define VVS__REAL_MAX 3.4028234e38f
 #define VVS__TINY 1e-30f
+#define VVS__COLLINEAR_REL 1e-5f /* second/first variance of a line */
 #else
 static inline vvs_real vvs__sqrt(vvs_real x) { return sqrt(x); }
 static inline vvs_real vvs__fabs(vvs_real x) { return fabs(x); }
@@ -25,6 +26,7 @@ static inline vvs_real vvs__acos(vvs_real x) { return acos(x); }
 static inline vvs_real vvs__asin(vvs_real x) { return asin(x); }
 #define VVS__REAL_MAX 1.7976931348623157e308
 #define VVS__TINY 1e-300
+#define VVS__COLLINEAR_REL 1e-12
 #endif
 
 /* Finite test that survives -ffast-math-free builds without isfinite's

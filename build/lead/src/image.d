@@ -1,4 +1,0 @@
-build/lead/src/image.o: src/image.c include/vvs/image.h \
- include/vvs/error.h
-include/vvs/image.h:
-include/vvs/error.h:

@@ -1,3 +1,0 @@
-build/leadc/src/error.o: src/error.c include/vvs/error.h
-
-include/vvs/error.h:

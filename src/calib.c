@@ -1,0 +1,187 @@
+/* calib.c - multi-image calibration: validation, linear initialisation and
+ * the staged VVS solve (distortion-free first, then the full model, as in
+ * the paper's experiments). */
+#include <string.h>
+#include "vvs/calib.h"
+#include "vvs/pose.h"
+#include "solver.h"
+#include "init.h"
+#include "vmath.h"
+
+static vvs_err check_views(const vvs_view *views, int32_t nviews)
+{
+    int32_t v;
+    vvs_err e;
+    if (!views)
+        return VVS_ERR_INVALID;
+    if (nviews < 1)
+        return VVS_ERR_TOO_FEW_POINTS;
+    if (nviews > VVS_MAX_VIEWS)
+        return VVS_ERR_CAPACITY;
+    for (v = 0; v < nviews; v++)
+        if ((e = vvs__check_points(views[v].pts, views[v].n)) != VVS_OK)
+            return e;
+    return VVS_OK;
+}
+
+vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+                        const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
+                        vvs_report *rep, vvs_view_report *vrep)
+{
+    vvs__fmap fm;
+    vvs_err e;
+    int32_t v;
+    if (rep)
+        memset(rep, 0, sizeof *rep);
+    if (!poses || !work)
+        return VVS_ERR_INVALID;
+    if ((e = vvs_camera_check(cam)) != VVS_OK || (e = check_views(views, nviews)) != VVS_OK)
+        return e;
+    for (v = 0; v < nviews; v++) {
+        vvs_real pv[6];
+        if ((e = vvs_pose_to_vec(&poses[v], pv)) != VVS_OK)
+            return e;
+    }
+    if ((e = vvs__fmap_build(cam, opts ? opts->fix : 0u, opts ? opts->tie_aspect : 0, &fm)) != VVS_OK)
+        return e;
+    if (work_len < vvs__engine_work_len(nviews, fm.nf))
+        return VVS_ERR_CAPACITY;
+    return vvs__engine(cam, &fm, views, nviews, poses, opts, work, work_len, rep, vrep);
+}
+
+/* The better of the two planar candidates by reprojection error. */
+static vvs_err view_pose(const vvs_camera *cam, const vvs_view *view, vvs_pose *pose)
+{
+    vvs_pose a, b;
+    vvs_err_stats sa, sb;
+    int32_t planar;
+    vvs_err e = vvs_pose_init(cam, view->pts, view->n, &a, &b, &planar);
+    if (e != VVS_OK)
+        return e;
+    *pose = a;
+    if (planar && vvs_reproj_stats(cam, &a, view->pts, view->n, &sa) == VVS_OK &&
+        vvs_reproj_stats(cam, &b, view->pts, view->n, &sb) == VVS_OK && sb.rms_px < sa.rms_px)
+        *pose = b;
+    return VVS_OK;
+}
+
+vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses)
+{
+    vvs_camera c;
+    vvs_real K[4];
+    vvs_mat3 Q;
+    vvs_vec3 ctr;
+    int32_t planar, v;
+    vvs_err e;
+    if (!cam || !poses)
+        return VVS_ERR_INVALID;
+    if ((e = check_views(views, nviews)) != VVS_OK)
+        return e;
+    if ((int)cam->model < 0 || (int)cam->model >= VVS_MODEL_COUNT || cam->width < 1 || cam->height < 1)
+        return VVS_ERR_INVALID;
+    if ((e = vvs__object_frame(views[0].pts, views[0].n, &Q, &ctr, &planar)) != VVS_OK)
+        return e;
+    if (planar) {
+        vvs__zhang_acc z;
+        vvs_real cu = (vvs_real)(cam->width - 1) * VVS_R(0.5), cv = (vvs_real)(cam->height - 1) * VVS_R(0.5);
+        vvs__zhang_begin(&z, cu, cv, (cu + cv) * VVS_R(0.5) + VVS_R(1.0));
+        for (v = 0; v < nviews; v++) {
+            vvs_real H[3][3];
+            int32_t pl;
+            if ((e = vvs__object_frame(views[v].pts, views[v].n, &Q, &ctr, &pl)) != VVS_OK)
+                return e;
+            if (!pl)
+                return VVS_ERR_INVALID; /* mixed planar and non-planar views */
+            if ((e = vvs__homography(views[v].pts, views[v].n, &Q, &ctr, NULL, H)) != VVS_OK)
+                return e;
+            vvs__zhang_add(&z, H);
+        }
+        if ((e = vvs__zhang_solve(&z, K)) != VVS_OK)
+            return e;
+    } else {
+        vvs_real P[3][4];
+        int32_t best = 0;
+        for (v = 1; v < nviews; v++)
+            if (views[v].n > views[best].n)
+                best = v;
+        if ((e = vvs__dlt(views[best].pts, views[best].n, NULL, P)) != VVS_OK)
+            return e;
+        if ((e = vvs__dlt_intrinsics(P, K)) != VVS_OK)
+            return e;
+    }
+    memset(&c, 0, sizeof c);
+    c.model = cam->model;
+    c.width = cam->width;
+    c.height = cam->height;
+    c.p[VVS_P_PX] = K[0];
+    c.p[VVS_P_PY] = K[1];
+    c.p[VVS_P_U0] = K[2];
+    c.p[VVS_P_V0] = K[3];
+    if ((e = vvs_camera_check(&c)) != VVS_OK)
+        return VVS_ERR_DEGENERATE;
+    for (v = 0; v < nviews; v++)
+        if ((e = view_pose(&c, &views[v], &poses[v])) != VVS_OK)
+            return e;
+    *cam = c;
+    return VVS_OK;
+}
+
+vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+                      const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
+                      vvs_report *rep, vvs_view_report *vrep)
+{
+    vvs_camera c;
+    vvs_solve_opts o, o1;
+    vvs_report r1;
+    vvs_pose *tmp; /* the initial poses live after the engine's part */
+    size_t elen;
+    uint32_t dist_mask = 0u;
+    int32_t np, i, v;
+    vvs_err e;
+    if (rep)
+        memset(rep, 0, sizeof *rep);
+    if (!cam || !poses || !work)
+        return VVS_ERR_INVALID;
+    if ((e = check_views(views, nviews)) != VVS_OK)
+        return e;
+    if (opts)
+        o = *opts;
+    else
+        memset(&o, 0, sizeof o);
+    elen = vvs__engine_work_len(nviews, VVS_CAM_MAX_PARAMS);
+    if (work_len < VVS_CALIB_WORK_LEN(nviews))
+        return VVS_ERR_CAPACITY;
+    tmp = (vvs_pose *)(void *)(work + elen);
+    c = *cam;
+    if ((e = vvs_calib_init(&c, views, nviews, tmp)) != VVS_OK)
+        return e;
+    /* the caller's values of fixed parameters are kept */
+    np = vvs_model_nparams(c.model);
+    for (i = 0; i < np; i++)
+        if (o.fix & (1u << i))
+            c.p[i] = cam->p[i];
+    if (vvs_camera_check(&c) != VVS_OK)
+        return VVS_ERR_INVALID;
+    for (i = 4; i < np; i++)
+        dist_mask |= 1u << i;
+    /* stage 1: distortion held at its initial value (robust start) */
+    memset(&r1, 0, sizeof r1);
+    if (np > 4 && (o.fix & dist_mask) != dist_mask) {
+        o1 = o;
+        o1.fix = o.fix | dist_mask;
+        o1.budget_ok = 1;
+        e = vvs_calib_solve(&c, views, nviews, tmp, &o1, work, elen, &r1, NULL);
+        if (e != VVS_OK && e != VVS_ERR_SINGULAR)
+            return e;
+    }
+    /* stage 2: the requested model */
+    e = vvs_calib_solve(&c, views, nviews, tmp, &o, work, elen, rep, vrep);
+    if (rep)
+        rep->iterations += r1.iterations;
+    if (e != VVS_OK)
+        return e;
+    *cam = c;
+    for (v = 0; v < nviews; v++)
+        poses[v] = tmp[v];
+    return VVS_OK;
+}

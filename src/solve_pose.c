@@ -1,0 +1,127 @@
+/* solve_pose.c - pose with known intrinsics and one-image calibration: the
+ * one-view case of the VVS engine, with its workspace on the stack. */
+#include <string.h>
+#include "vvs/pose.h"
+#include "solver.h"
+#include "vmath.h"
+
+#define POSE_WORK_LEN (2 * (12 + 36 + 6 + 3))
+#define SINGLE_WORK_LEN (2 * (12 + 36 + 6 * VVS_CAM_MAX_PARAMS + 6 + 3) + \
+                         2 * (VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS + VVS_CAM_MAX_PARAMS))
+
+static vvs_err check_pose(const vvs_pose *p)
+{
+    vvs_real v[6];
+    if (!p)
+        return VVS_ERR_INVALID;
+    return vvs_pose_to_vec(p, v);
+}
+
+vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                       const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
+{
+    vvs_real work[POSE_WORK_LEN];
+    vvs__fmap fm;
+    vvs_camera c;
+    vvs_view view;
+    vvs_err e;
+    if (rep)
+        memset(rep, 0, sizeof *rep);
+    if ((e = vvs_camera_check(cam)) != VVS_OK || (e = check_pose(pose)) != VVS_OK ||
+        (e = vvs__check_points(pts, n)) != VVS_OK)
+        return e;
+    memset(&fm, 0, sizeof fm); /* no free intrinsics */
+    c = *cam;
+    view.pts = pts;
+    view.n = n;
+    return vvs__engine(&c, &fm, &view, 1, pose, opts, work, POSE_WORK_LEN, rep, NULL);
+}
+
+vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
+                         const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
+{
+    vvs_real work[SINGLE_WORK_LEN];
+    vvs__fmap fm;
+    vvs_view view;
+    vvs_err e;
+    if (rep)
+        memset(rep, 0, sizeof *rep);
+    if ((e = vvs_camera_check(cam)) != VVS_OK || (e = check_pose(pose)) != VVS_OK ||
+        (e = vvs__check_points(pts, n)) != VVS_OK)
+        return e;
+    if ((e = vvs__fmap_build(cam, opts ? opts->fix : 0u, opts ? opts->tie_aspect : 0, &fm)) != VVS_OK)
+        return e;
+    view.pts = pts;
+    view.n = n;
+    return vvs__engine(cam, &fm, &view, 1, pose, opts, work, SINGLE_WORK_LEN, rep, NULL);
+}
+
+vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
+                         int32_t n, vvs_err_stats *st)
+{
+    vvs__fmap fm;
+    vvs__sums s;
+    vvs_err e;
+    vvs_real mean, ms;
+    if (!st)
+        return VVS_ERR_INVALID;
+    if ((e = vvs_camera_check(cam)) != VVS_OK || (e = check_pose(pose)) != VVS_OK)
+        return e;
+    if (!pts || n < 1)
+        return VVS_ERR_INVALID;
+    memset(&fm, 0, sizeof fm);
+    e = vvs__accumulate(cam, &fm, pose, pts, n, NULL, NULL, NULL, NULL, NULL, &s);
+    if (e != VVS_OK)
+        return e;
+    mean = s.sum_e / (vvs_real)n;
+    ms = s.ssr / (vvs_real)n;
+    st->n = n;
+    st->mean_px = mean;
+    st->rms_px = vvs__sqrt(ms);
+    st->std_px = vvs__sqrt(vvs__max(ms - mean * mean, VVS_R(0.0)));
+    st->max_px = s.max_e;
+    return VVS_OK;
+}
+
+vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
+                          vvs_real *ambiguity)
+{
+    vvs_pose cand[2], best;
+    vvs_report r[2];
+    vvs_err e, ec[2];
+    int32_t planar = 0, k, nc, ib = -1;
+    if (rep)
+        memset(rep, 0, sizeof *rep);
+    if (!pose)
+        return VVS_ERR_INVALID;
+    e = vvs_pose_init(cam, pts, n, &cand[0], &cand[1], &planar);
+    if (e != VVS_OK)
+        return e;
+    nc = planar ? 2 : 1;
+    for (k = 0; k < nc; k++) {
+        ec[k] = vvs_pose_solve(cam, pts, n, opts, &cand[k], &r[k]);
+        if (ec[k] == VVS_OK && (ib < 0 || r[k].err.rms_px < r[ib].err.rms_px))
+            ib = k;
+    }
+    if (ib < 0) {
+        if (rep)
+            *rep = r[0];
+        return ec[0];
+    }
+    best = cand[ib];
+    if (ambiguity) {
+        *ambiguity = VVS_R(0.0);
+        if (nc == 2 && ec[1 - ib] == VVS_OK) {
+            vvs_real ang, dist;
+            vvs_pose_distance(&cand[0], &cand[1], &ang, &dist);
+            /* both starts reached the same minimum: no second one found */
+            if (ang > VVS_R(1e-3) && r[1 - ib].err.rms_px > VVS_R(0.0))
+                *ambiguity = r[ib].err.rms_px / r[1 - ib].err.rms_px;
+        }
+    }
+    if (rep)
+        *rep = r[ib];
+    *pose = best;
+    return VVS_OK;
+}
