@@ -99,9 +99,7 @@ $(BUILDDIR)/tests/%: tests/unit/%.c $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
 $(BUILDDIR)/tests/%: tests/unit/%.cpp $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CXXFLAGS) $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
-$(BUILDDIR)/tests/%.o: tests/support/%.c
-	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(TEST_SUPPORT_OBJ): CPPFLAGS += $(TEST_CPPFLAGS)
 
 # Run every unit test; the summary line is the plain "N passed, N failed".
 test: $(TEST_BIN) $(CLI)

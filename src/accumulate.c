@@ -180,5 +180,30 @@ vvs_err vvs__check_points(const vvs_point *pts, int32_t n)
     /* collinear (or coincident) object points: the pose is not determined */
     if (!(w[0] > VVS_R(0.0)) || !(w[1] > w[0] * VVS__COLLINEAR_REL))
         return VVS_ERR_DEGENERATE;
+    {
+        /* image points on one line (the target seen edge-on): same test on
+         * the 2x2 scatter of the pixels */
+        vvs_real mu = VVS_R(0.0), mv = VVS_R(0.0), suu = VVS_R(0.0), svv = VVS_R(0.0), suv = VVS_R(0.0);
+        vvs_real tr, det, disc, l1, l2;
+        for (i = 0; i < n; i++) {
+            mu += pts[i].img.x;
+            mv += pts[i].img.y;
+        }
+        mu /= (vvs_real)n;
+        mv /= (vvs_real)n;
+        for (i = 0; i < n; i++) {
+            vvs_real du = pts[i].img.x - mu, dv = pts[i].img.y - mv;
+            suu += du * du;
+            svv += dv * dv;
+            suv += du * dv;
+        }
+        tr = suu + svv;
+        det = suu * svv - suv * suv;
+        disc = vvs__sqrt(vvs__max(tr * tr * VVS_R(0.25) - det, VVS_R(0.0)));
+        l1 = tr * VVS_R(0.5) + disc;
+        l2 = det / (l1 > VVS_R(0.0) ? l1 : VVS_R(1.0));
+        if (!(l1 > VVS_R(0.0)) || !(l2 > l1 * VVS__COLLINEAR_REL))
+            return VVS_ERR_DEGENERATE;
+    }
     return VVS_OK;
 }

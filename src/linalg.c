@@ -6,17 +6,16 @@
 vvs_err vvs__chol(int32_t n, vvs_real *a, int32_t lda)
 {
     int32_t i, j, k;
-    vvs_real dmax = VVS_R(0.0);
-    for (i = 0; i < n; i++)
-        dmax = vvs__max(dmax, vvs__fabs(a[i * lda + i]));
-    if (!(dmax > VVS_R(0.0)) || !vvs__finite(dmax))
-        return VVS_ERR_SINGULAR;
     for (j = 0; j < n; j++) {
-        vvs_real d = a[j * lda + j];
+        vvs_real ajj = a[j * lda + j], d = ajj;
+        if (!(ajj > VVS_R(0.0)) || !vvs__finite(ajj))
+            return VVS_ERR_SINGULAR;
         for (k = 0; k < j; k++)
             d -= a[j * lda + k] * a[j * lda + k];
-        /* a pivot lost to rounding means the matrix is numerically singular */
-        if (!(d > dmax * VVS_EPS * VVS_R(16.0)))
+        /* a pivot lost to cancellation against its own diagonal means the
+         * column is (numerically) a combination of the previous ones; the
+         * test is relative per column, so it is blind to column scaling */
+        if (!(d > ajj * VVS_EPS * VVS_R(16.0)))
             return VVS_ERR_SINGULAR;
         d = vvs__sqrt(d);
         a[j * lda + j] = d;

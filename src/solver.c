@@ -13,6 +13,7 @@
 #include "solver.h"
 #include "linalg.h"
 #include "vmath.h"
+#include "init.h"
 
 #define BANK_LEN(nf) (12 + 36 + 6 * (nf) + 6 + 3)
 #define SHARED_LEN(nf) ((nf) * (nf) + (nf))
@@ -365,6 +366,26 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
     return VVS_OK;
 }
 
+/* A view of a plane fixes two of px, py, u0, v0 (Zhang): more free ones
+ * than twice the planar views cannot be observed, whatever the data say. */
+static int intrinsics_observable(const vvs__fmap *fm, const vvs_view *views, int32_t nv)
+{
+    int32_t k, kfree = 0, v;
+    for (k = 0; k < fm->nf; k++)
+        if (fm->idx[k] <= VVS_P_V0)
+            kfree++;
+    if (kfree <= 2)
+        return 1;
+    for (v = 0; v < nv; v++) {
+        vvs_mat3 Q;
+        vvs_vec3 c;
+        int32_t planar = 1;
+        if (vvs__object_frame(views[v].pts, views[v].n, &Q, &c, &planar) == VVS_OK && !planar)
+            return 1; /* a 3-D target fixes all four */
+    }
+    return kfree <= 2 * nv;
+}
+
 vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views, int32_t nv,
                     vvs_pose *poses, const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
                     vvs_report *rep, vvs_view_report *vrep)
@@ -399,6 +420,8 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
     if (2 * N <= r.n_unknowns)
         return VVS_ERR_TOO_FEW_POINTS;
 
+    if (nf > 0 && !intrinsics_observable(fm, views, nv))
+        return VVS_ERR_DEGENERATE;
     cur = *cam;
     for (v = 0; v < nv; v++)
         *bank_at(work, nf, v, 0).pose = poses[v];

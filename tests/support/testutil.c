@@ -1,0 +1,64 @@
+/* testutil.c - shared helpers for the unit tests. */
+#include <math.h>
+#include <string.h>
+#include "testutil.h"
+
+void tu_camera(vvs_model model, vvs_camera *cam)
+{
+    vvs_camera_init(cam, model, VVS_R(600.0), VVS_R(604.0), VVS_R(322.0), VVS_R(238.0));
+    cam->width = 640;
+    cam->height = 480;
+    switch (model) {
+    case VVS_MODEL_RADIAL:
+        cam->p[VVS_P_KD] = VVS_R(-4e-7);
+        break;
+    case VVS_MODEL_WENG:
+        cam->p[VVS_P_KD] = VVS_R(-4e-7);
+        cam->p[VVS_P_G1] = VVS_R(2e-5);
+        cam->p[VVS_P_G2] = VVS_R(-1e-5);
+        cam->p[VVS_P_G3] = VVS_R(1.5e-5);
+        cam->p[VVS_P_G4] = VVS_R(-2e-5);
+        break;
+    case VVS_MODEL_BROWN:
+        cam->p[VVS_P_K1] = VVS_R(-0.21);
+        cam->p[VVS_P_K2] = VVS_R(0.08);
+        cam->p[VVS_P_P1] = VVS_R(0.0012);
+        cam->p[VVS_P_P2] = VVS_R(-0.0007);
+        cam->p[VVS_P_K3] = VVS_R(-0.01);
+        break;
+    default:
+        break;
+    }
+}
+
+int32_t tu_board_view(const vvs_camera *cam, double distance, double tilt, double az, double roll,
+                      double noise, synth_rng *rng, vvs_point *pts, vvs_pose *truth)
+{
+    vvs_vec3 obj[54];
+    vvs_vec3 c;
+    int32_t n = synth_board(6, 9, 0.025, obj, 54);
+    c.x = VVS_R(0.1);
+    c.y = VVS_R(0.0625);
+    c.z = VVS_R(0.0);
+    synth_look_at(&c, distance, tilt, az, roll, truth);
+    if (synth_observe(cam, truth, obj, n, noise, rng, pts) != VVS_OK)
+        return 0;
+    return n;
+}
+
+void tu_canary_fill(unsigned char *buf, size_t len) { memset(buf, TU_CANARY, len); }
+
+int tu_canary_ok(const unsigned char *buf, size_t len)
+{
+    size_t i;
+    for (i = 0; i < len; i++)
+        if (buf[i] != TU_CANARY)
+            return 0;
+    return 1;
+}
+
+double tu_rel(double a, double b, double floor)
+{
+    double d = fabs(b) > floor ? fabs(b) : floor;
+    return fabs(a - b) / d;
+}

@@ -1,0 +1,23 @@
+/* testutil.h - shared helpers for the unit tests. */
+#ifndef VVS_TESTUTIL_H
+#define VVS_TESTUTIL_H
+
+#include "vvs.h"
+#include "synth.h"
+
+/* A realistic camera of each model (640x480, px ~ 600). */
+void tu_camera(vvs_model model, vvs_camera *cam);
+
+/* A 9x6 board (25 mm) seen from a look-at pose; returns point count. */
+int32_t tu_board_view(const vvs_camera *cam, double distance, double tilt, double az, double roll,
+                      double noise, synth_rng *rng, vvs_point *pts, vvs_pose *truth);
+
+/* Fills a canary pattern before and after a buffer region and checks it. */
+#define TU_CANARY 0xA5u
+void tu_canary_fill(unsigned char *buf, size_t len);
+int tu_canary_ok(const unsigned char *buf, size_t len);
+
+/* Relative difference |a - b| / max(|b|, floor). */
+double tu_rel(double a, double b, double floor);
+
+#endif
