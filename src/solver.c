@@ -26,7 +26,7 @@
 #else
 #define TOL_DEFAULT 1e-8
 #define RTOL 1e-10
-#define EABS 1e-20
+#define EABS 1e-26
 #define COND_MAX 1e13
 #endif
 
