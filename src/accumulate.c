@@ -24,6 +24,101 @@ vvs_err vvs__fmap_build(const vvs_camera *cam, uint32_t fix, int32_t tie_aspect,
     return VVS_OK;
 }
 
+/* Fast path of the pose-only solve for models whose pixel is
+ * (u0 + px x, v0 + py y) + a term of the observation alone (PERSPECTIVE,
+ * RADIAL): the interaction matrix rows are px L0 and py L1 (eq. 16-17)
+ * with their zeros skipped, accumulated in registers. */
+static vvs_err accumulate_pose_fast(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
+                                    int32_t n, vvs_real *A, vvs_real *gp, vvs__sums *sums)
+{
+    const vvs_real(*R)[3] = pose->R.m;
+    const vvs_real px = cam->p[VVS_P_PX], py = cam->p[VVS_P_PY];
+    const vvs_real u0 = cam->p[VVS_P_U0], v0 = cam->p[VVS_P_V0];
+    const vvs_real kd = cam->model == VVS_MODEL_RADIAL ? cam->p[VVS_P_KD] : VVS_R(0.0);
+    /* a_ij: upper triangle of A = sum px^2 L0 L0^T + py^2 L1 L1^T */
+    vvs_real a00 = 0, a02 = 0, a03 = 0, a04 = 0, a05 = 0, a11 = 0, a12 = 0, a13 = 0, a14 = 0, a15 = 0;
+    vvs_real a22 = 0, a23 = 0, a24 = 0, a25 = 0, a33 = 0, a34 = 0, a35 = 0, a44 = 0, a45 = 0, a55 = 0;
+    vvs_real g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0;
+    vvs_real ssr = 0, sum_e = 0, max_e = 0;
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        const vvs_vec3 *X = &pts[i].obj;
+        const vvs_vec2 *o = &pts[i].img;
+        vvs_real Zc = R[2][0] * X->x + R[2][1] * X->y + R[2][2] * X->z + pose->t.z;
+        vvs_real Xc, Yc, iz, x, y, e0, e1, en2, en;
+        vvs_real j0z, j02, j03, j04, j05, j1z, j12, j13, j14, j15;
+        if (!(Zc > VVS_R(0.0)))
+            return VVS_ERR_BEHIND_CAMERA;
+        Xc = R[0][0] * X->x + R[0][1] * X->y + R[0][2] * X->z + pose->t.x;
+        Yc = R[1][0] * X->x + R[1][1] * X->y + R[1][2] * X->z + pose->t.y;
+        iz = VVS_R(1.0) / Zc;
+        x = Xc * iz;
+        y = Yc * iz;
+        e0 = u0 + px * x - o->x;
+        e1 = v0 + py * y - o->y;
+        if (kd != VVS_R(0.0)) {
+            vvs_real du = o->x - u0, dv = o->y - v0, k = kd * (du * du + dv * dv);
+            e0 += k * du;
+            e1 += k * dv;
+        }
+        en2 = e0 * e0 + e1 * e1;
+        ssr += en2;
+        en = vvs__sqrt(en2);
+        sum_e += en;
+        max_e = en > max_e ? en : max_e;
+        /* J row u: px [-iz 0 x iz  xy  -(1+x^2)  y]; row v: py [0 -iz y iz  1+y^2  -xy  -x] */
+        j0z = -px * iz;
+        j02 = px * x * iz;
+        j03 = px * x * y;
+        j04 = -px * (VVS_R(1.0) + x * x);
+        j05 = px * y;
+        j1z = -py * iz;
+        j12 = py * y * iz;
+        j13 = py * (VVS_R(1.0) + y * y);
+        j14 = -py * x * y;
+        j15 = -py * x;
+        a00 += j0z * j0z;
+        a02 += j0z * j02;
+        a03 += j0z * j03;
+        a04 += j0z * j04;
+        a05 += j0z * j05;
+        a11 += j1z * j1z;
+        a12 += j1z * j12;
+        a13 += j1z * j13;
+        a14 += j1z * j14;
+        a15 += j1z * j15;
+        a22 += j02 * j02 + j12 * j12;
+        a23 += j02 * j03 + j12 * j13;
+        a24 += j02 * j04 + j12 * j14;
+        a25 += j02 * j05 + j12 * j15;
+        a33 += j03 * j03 + j13 * j13;
+        a34 += j03 * j04 + j13 * j14;
+        a35 += j03 * j05 + j13 * j15;
+        a44 += j04 * j04 + j14 * j14;
+        a45 += j04 * j05 + j14 * j15;
+        a55 += j05 * j05 + j15 * j15;
+        g0 += j0z * e0;
+        g1 += j1z * e1;
+        g2 += j02 * e0 + j12 * e1;
+        g3 += j03 * e0 + j13 * e1;
+        g4 += j04 * e0 + j14 * e1;
+        g5 += j05 * e0 + j15 * e1;
+    }
+    if (!vvs__finite(ssr))
+        return VVS_ERR_NONFINITE;
+    A[0] = a00; A[1] = 0;   A[2] = a02;  A[3] = a03;  A[4] = a04;  A[5] = a05;
+    A[6] = 0;   A[7] = a11; A[8] = a12;  A[9] = a13;  A[10] = a14; A[11] = a15;
+    A[12] = a02; A[13] = a12; A[14] = a22; A[15] = a23; A[16] = a24; A[17] = a25;
+    A[18] = a03; A[19] = a13; A[20] = a23; A[21] = a33; A[22] = a34; A[23] = a35;
+    A[24] = a04; A[25] = a14; A[26] = a24; A[27] = a34; A[28] = a44; A[29] = a45;
+    A[30] = a05; A[31] = a15; A[32] = a25; A[33] = a35; A[34] = a45; A[35] = a55;
+    gp[0] = g0; gp[1] = g1; gp[2] = g2; gp[3] = g3; gp[4] = g4; gp[5] = g5;
+    sums->ssr = ssr;
+    sums->sum_e = sum_e;
+    sums->max_e = max_e;
+    return VVS_OK;
+}
+
 vvs_err vvs__accumulate(const vvs_camera *cam, const vvs__fmap *fm, const vvs_pose *pose,
                         const vvs_point *pts, int32_t n, vvs_real *A, vvs_real *B, vvs_real *gp,
                         vvs_real *C, vvs_real *gi, vvs__sums *sums)
@@ -34,6 +129,8 @@ vvs_err vvs__accumulate(const vvs_camera *cam, const vvs__fmap *fm, const vvs_po
     vvs_real a[21], g[6]; /* upper triangle of A, row by row */
     vvs_real ssr = VVS_R(0.0), sum_e = VVS_R(0.0), max_e = VVS_R(0.0);
     int32_t i, j, k, m;
+    if (full && nf == 0 && (cam->model == VVS_MODEL_PERSPECTIVE || cam->model == VVS_MODEL_RADIAL))
+        return accumulate_pose_fast(cam, pose, pts, n, A, gp, sums);
     memset(a, 0, sizeof a);
     memset(g, 0, sizeof g);
     if (full && nf > 0)
@@ -146,7 +243,7 @@ vvs_err vvs__accumulate(const vvs_camera *cam, const vvs__fmap *fm, const vvs_po
 
 vvs_err vvs__check_points(const vvs_point *pts, int32_t n)
 {
-    vvs_real c[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, S[9], w[3];
+    vvs_real c[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, S[9];
     int32_t i, j, k;
     if (!pts)
         return VVS_ERR_INVALID;
@@ -172,14 +269,19 @@ vvs_err vvs__check_points(const vvs_point *pts, int32_t n)
         d[1] = pts[i].obj.y - c[1];
         d[2] = pts[i].obj.z - c[2];
         for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
+            for (k = j; k < 3; k++)
                 S[j * 3 + k] += d[j] * d[k];
     }
-    if (vvs__sym_eig(3, S, 3, w, NULL, 0) != VVS_OK)
-        return VVS_ERR_NONFINITE;
-    /* collinear (or coincident) object points: the pose is not determined */
-    if (!(w[0] > VVS_R(0.0)) || !(w[1] > w[0] * VVS__COLLINEAR_REL))
-        return VVS_ERR_DEGENERATE;
+    {
+        /* collinear (or coincident) object points fix no pose.  With the
+         * scatter's invariants I1 = l1 + l2 + l3 and I2 = l1 l2 + l1 l3 +
+         * l2 l3 (l1 >= l2 >= l3): l2 / (9 l1) <= I2 / I1^2 <= 3 l2 / l1,
+         * so I2 / I1^2 measures l2 / l1 without an eigen-solver. */
+        vvs_real I1 = S[0] + S[4] + S[8];
+        vvs_real I2 = S[0] * S[4] - S[1] * S[1] + S[0] * S[8] - S[2] * S[2] + S[4] * S[8] - S[5] * S[5];
+        if (!(I1 > VVS_R(0.0)) || !(I2 > I1 * I1 * VVS__COLLINEAR_REL))
+            return VVS_ERR_DEGENERATE;
+    }
     {
         /* image points on one line (the target seen edge-on): same test on
          * the 2x2 scatter of the pixels */

@@ -153,25 +153,23 @@ vvs_err vvs__null_vector(int32_t n, vvs_real *a, vvs_real *out)
     return VVS_OK;
 }
 
-vvs_real vvs__scaled_cond(int32_t n, const vvs_real *a, int32_t lda)
+
+vvs_real vvs__scaled_cond_inv(int32_t n, const vvs_real *a, const vvs_real *ainv)
 {
-    vvs_real s[VVS__LA_MAX], m[VVS__LA_MAX * VVS__LA_MAX], w[VVS__LA_MAX];
+    /* As = D^-1/2 A D^-1/2, As^-1 = D^1/2 A^-1 D^1/2, D = diag(A) */
+    vvs_real na = VVS_R(0.0), ni = VVS_R(0.0);
     int32_t i, j;
-    if (n < 1 || n > VVS__LA_MAX)
-        return VVS__REAL_MAX;
-    for (i = 0; i < n; i++) {
-        if (!(a[i * lda + i] > VVS_R(0.0)))
-            return VVS__REAL_MAX;
-        s[i] = VVS_R(1.0) / vvs__sqrt(a[i * lda + i]);
+    for (j = 0; j < n; j++) {
+        vvs_real ca = VVS_R(0.0), ci = VVS_R(0.0);
+        for (i = 0; i < n; i++) {
+            vvs_real dij = vvs__sqrt(a[i * n + i] * a[j * n + j]);
+            ca += vvs__fabs(a[i * n + j]) / dij;
+            ci += vvs__fabs(ainv[i * n + j]) * dij;
+        }
+        na = vvs__max(na, ca);
+        ni = vvs__max(ni, ci);
     }
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++)
-            m[i * n + j] = a[i * lda + j] * s[i] * s[j];
-    if (vvs__sym_eig(n, m, n, w, NULL, 0) != VVS_OK)
-        return VVS__REAL_MAX;
-    if (!(w[n - 1] > VVS_R(0.0)))
-        return VVS__REAL_MAX;
-    return w[0] / w[n - 1];
+    return vvs__finite(na * ni) ? na * ni : VVS__REAL_MAX;
 }
 
 void vvs__mat3_mul(const vvs_mat3 *a, const vvs_mat3 *b, vvs_mat3 *out)

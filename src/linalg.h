@@ -22,14 +22,15 @@ void vvs__chol_inverse(int32_t n, const vvs_real *l, int32_t lda, vvs_real *inv,
  * leading dimension ldv) the eigenvectors as COLUMNS. */
 vvs_err vvs__sym_eig(int32_t n, vvs_real *a, int32_t lda, vvs_real *w, vvs_real *v, int32_t ldv);
 
-/* Condition number of the symmetric PSD matrix a after scaling it to unit
- * diagonal; VVS__REAL_MAX when singular.  a is not modified. */
-vvs_real vvs__scaled_cond(int32_t n, const vvs_real *a, int32_t lda);
 
 /* Unit eigenvector of the smallest eigenvalue of the symmetric n x n
  * matrix a (upper triangle used, a destroyed, n <= 12).  VVS_ERR_DEGENERATE
  * when the null space is (numerically) more than one-dimensional. */
 vvs_err vvs__null_vector(int32_t n, vvs_real *a, vvs_real *out);
+
+/* 1-norm condition number of the SPD matrix a scaled to unit diagonal,
+ * given its inverse ainv (both n x n, leading dimension n). */
+vvs_real vvs__scaled_cond_inv(int32_t n, const vvs_real *a, const vvs_real *ainv);
 
 /* 3x3 helpers */
 void vvs__mat3_mul(const vvs_mat3 *a, const vvs_mat3 *b, vvs_mat3 *out);

@@ -15,6 +15,9 @@
 #include "vmath.h"
 #include "init.h"
 
+/* Initial damping: small, so a good guess (tracking) gets Gauss-Newton
+ * steps at once; a bad one costs a few refused steps. */
+#define MU0 VVS_R(1e-5)
 #define BANK_LEN(nf) (12 + 36 + 6 * (nf) + 6 + 3)
 #define SHARED_LEN(nf) ((nf) * (nf) + (nf))
 
@@ -60,15 +63,17 @@ static vvs_real *shared_at(vvs_real *work, int32_t nv, int32_t nf, int32_t b)
 
 /* Normal equations of every view at bank b's poses and camera cam. */
 static vvs_err accumulate_all(const vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
-                              int32_t nv, vvs_real *work, int32_t b, vvs_real *ssr)
+                              int32_t nv, vvs_real *work, int32_t b, int full, vvs_real *ssr)
 {
     int32_t nf = fm->nf, v;
     vvs_real *C = shared_at(work, nv, nf, b), *gi = C + nf * nf, total = VVS_R(0.0);
     memset(C, 0, (size_t)SHARED_LEN(nf) * sizeof *C);
     for (v = 0; v < nv; v++) {
         bank_view bv = bank_at(work, nf, v, b);
-        vvs_err e = vvs__accumulate(cam, fm, bv.pose, views[v].pts, views[v].n, bv.A, bv.B, bv.g, C,
-                                    gi, bv.s);
+        vvs_err e = full ? vvs__accumulate(cam, fm, bv.pose, views[v].pts, views[v].n, bv.A, bv.B, bv.g,
+                                           C, gi, bv.s)
+                         : vvs__accumulate(cam, fm, bv.pose, views[v].pts, views[v].n, NULL, NULL, NULL,
+                                           NULL, NULL, bv.s);
         if (e != VVS_OK)
             return e;
         total += bv.s->ssr;
@@ -285,7 +290,6 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
         ssr += bv.s->ssr;
         sum_e += bv.s->sum_e;
         max_e = vvs__max(max_e, bv.s->max_e);
-        cond = vvs__max(cond, vvs__scaled_cond(6, bv.A, 6));
     }
     sigma2 = dof > 0 ? ssr / (vvs_real)dof : VVS_R(0.0);
     if (nf > 0) {
@@ -304,13 +308,9 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
                 S0[j * nf + k] = s;
             }
         (void)C;
-        cond = vvs__max(cond, vvs__scaled_cond(nf, S0, nf));
         vvs__chol_inverse(nf, S, nf, Sinv, nf);
+        cond = vvs__max(cond, vvs__scaled_cond_inv(nf, S0, Sinv));
     }
-    if (rep)
-        rep->cond = cond;
-    if (!(cond < COND_MAX))
-        return VVS_ERR_SINGULAR;
     tot.ssr = ssr;
     tot.sum_e = sum_e;
     tot.max_e = max_e;
@@ -333,6 +333,7 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
         if (factor_block(&bv, VVS_R(0.0), L) != VVS_OK)
             return VVS_ERR_SINGULAR;
         vvs__chol_inverse(6, L, 6, cov, 6);
+        cond = vvs__max(cond, vvs__scaled_cond_inv(6, bv.A, cov));
         if (nf > 0) {
             /* cov += Y S^-1 Y^T with Y = A^-1 B */
             for (k = 0; k < nf; k++) {
@@ -363,6 +364,12 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
             memcpy(vrep[v].stddev_pose, sd, sizeof sd);
         }
     }
+    if (rep)
+        rep->cond = cond;
+    /* beyond this the sigmas (and the parameters along the weak direction)
+     * are rounding noise: the result is not trusted */
+    if (!(cond < COND_MAX))
+        return VVS_ERR_SINGULAR;
     return VVS_OK;
 }
 
@@ -425,7 +432,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
     cur = *cam;
     for (v = 0; v < nv; v++)
         *bank_at(work, nf, v, 0).pose = poses[v];
-    e = accumulate_all(&cur, fm, views, nv, work, 0, &ssr);
+    e = accumulate_all(&cur, fm, views, nv, work, 0, 1, &ssr);
     if (e != VVS_OK)
         return e;
     E0 = ssr / (vvs_real)N;
@@ -435,7 +442,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
             se += bank_at(work, nf, v, 0).s->sum_e;
         r.initial_mean_px = se / (vvs_real)N;
     }
-    mu = o.step == VVS_STEP_LM ? VVS_R(1e-3) : VVS_R(0.0);
+    mu = o.step == VVS_STEP_LM ? MU0 : VVS_R(0.0);
     E = E0;
     while (term == VVS_TERM_NONE) {
         vvs_real pred = VVS_R(0.0), hmax = VVS_R(0.0), Et;
@@ -455,7 +462,26 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
             continue;
         }
         apply_intrinsics(&cur, fm, dxi, &trial);
-        e = accumulate_all(&trial, fm, views, nv, work, 1 - b, &ssr_t);
+        if (o.step == VVS_STEP_LM &&
+            ((pred < tol * (vvs_real)N && pred <= RTOL * ssr) || hmax <= VVS_EPS * vvs__sqrt(ssr + VVS__TINY))) {
+            /* The model predicts a last, negligible decrease: take the
+             * step, check it with a residual-only pass (no Jacobian) and
+             * stop.  The covariance keeps the Jacobian of the point before,
+             * which differs by the size of this step. */
+            e = accumulate_all(&trial, fm, views, nv, work, 1 - b, 0, &ssr_t);
+            if (e == VVS_OK && ssr_t <= ssr) {
+                for (v = 0; v < nv; v++) {
+                    bank_view bv = bank_at(work, nf, v, b), tv = bank_at(work, nf, v, 1 - b);
+                    *bv.pose = *tv.pose;
+                    *bv.s = *tv.s;
+                }
+                cur = trial;
+                ssr = ssr_t;
+            }
+            term = VVS_TERM_CONVERGED;
+            break;
+        }
+        e = accumulate_all(&trial, fm, views, nv, work, 1 - b, 1, &ssr_t);
         if (o.step == VVS_STEP_GAIN) {
             /* the paper's law: always move; stop when E settles (eq. 6-7) */
             if (e != VVS_OK || !(ssr_t < VVS_R(1e12) * (ssr + VVS_R(1.0)))) {
@@ -483,8 +509,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
             if (mu < VVS_R(1e-12))
                 mu = VVS_R(1e-12);
             nu = VVS_R(2.0);
-            if ((E - Et < tol && (E - Et <= RTOL * Et || Et <= EABS)) ||
-                hmax <= VVS_EPS * vvs__sqrt(ssr + VVS__TINY))
+            if ((E - Et < tol && E - Et <= RTOL * Et) || Et <= EABS)
                 term = VVS_TERM_CONVERGED;
             E = Et;
         } else {
