@@ -243,68 +243,64 @@ vvs_err vvs__accumulate(const vvs_camera *cam, const vvs__fmap *fm, const vvs_po
 
 vvs_err vvs__check_points(const vvs_point *pts, int32_t n)
 {
-    vvs_real c[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, S[9];
-    int32_t i, j, k;
+    /* one pass: raw moments of the object points (3-D) and the pixels
+     * (2-D), centred afterwards about the first point to keep the
+     * cancellation small */
+    vvs_real s[3] = {0, 0, 0}, S[6] = {0, 0, 0, 0, 0, 0}, m[2] = {0, 0}, M[3] = {0, 0, 0};
+    vvs_real o[3], q[2], inv;
+    int32_t i;
     if (!pts)
         return VVS_ERR_INVALID;
     if (n < 4)
         return VVS_ERR_TOO_FEW_POINTS;
     if (n > VVS_MAX_POINTS)
         return VVS_ERR_CAPACITY;
+    o[0] = pts[0].obj.x;
+    o[1] = pts[0].obj.y;
+    o[2] = pts[0].obj.z;
+    q[0] = pts[0].img.x;
+    q[1] = pts[0].img.y;
     for (i = 0; i < n; i++) {
         const vvs_point *p = &pts[i];
-        if (!vvs__finite(p->obj.x) || !vvs__finite(p->obj.y) || !vvs__finite(p->obj.z) ||
-            !vvs__finite(p->img.x) || !vvs__finite(p->img.y))
-            return VVS_ERR_NONFINITE;
-        c[0] += p->obj.x;
-        c[1] += p->obj.y;
-        c[2] += p->obj.z;
+        vvs_real dx = p->obj.x - o[0], dy = p->obj.y - o[1], dz = p->obj.z - o[2];
+        vvs_real du = p->img.x - q[0], dv = p->img.y - q[1];
+        s[0] += dx;
+        s[1] += dy;
+        s[2] += dz;
+        S[0] += dx * dx;
+        S[1] += dx * dy;
+        S[2] += dx * dz;
+        S[3] += dy * dy;
+        S[4] += dy * dz;
+        S[5] += dz * dz;
+        m[0] += du;
+        m[1] += dv;
+        M[0] += du * du;
+        M[1] += du * dv;
+        M[2] += dv * dv;
     }
-    for (k = 0; k < 3; k++)
-        c[k] /= (vvs_real)n;
-    memset(S, 0, sizeof S);
-    for (i = 0; i < n; i++) {
-        vvs_real d[3];
-        d[0] = pts[i].obj.x - c[0];
-        d[1] = pts[i].obj.y - c[1];
-        d[2] = pts[i].obj.z - c[2];
-        for (j = 0; j < 3; j++)
-            for (k = j; k < 3; k++)
-                S[j * 3 + k] += d[j] * d[k];
-    }
+    /* NaN / Inf anywhere reaches the sums */
+    if (!vvs__finite(S[0] + S[3] + S[5] + s[0] + s[1] + s[2]) || !vvs__finite(M[0] + M[2] + m[0] + m[1]))
+        return VVS_ERR_NONFINITE;
+    inv = VVS_R(1.0) / (vvs_real)n;
     {
         /* collinear (or coincident) object points fix no pose.  With the
          * scatter's invariants I1 = l1 + l2 + l3 and I2 = l1 l2 + l1 l3 +
          * l2 l3 (l1 >= l2 >= l3): l2 / (9 l1) <= I2 / I1^2 <= 3 l2 / l1,
          * so I2 / I1^2 measures l2 / l1 without an eigen-solver. */
-        vvs_real I1 = S[0] + S[4] + S[8];
-        vvs_real I2 = S[0] * S[4] - S[1] * S[1] + S[0] * S[8] - S[2] * S[2] + S[4] * S[8] - S[5] * S[5];
+        vvs_real cxx = S[0] - s[0] * s[0] * inv, cxy = S[1] - s[0] * s[1] * inv, cxz = S[2] - s[0] * s[2] * inv;
+        vvs_real cyy = S[3] - s[1] * s[1] * inv, cyz = S[4] - s[1] * s[2] * inv, czz = S[5] - s[2] * s[2] * inv;
+        vvs_real I1 = cxx + cyy + czz;
+        vvs_real I2 = cxx * cyy - cxy * cxy + cxx * czz - cxz * cxz + cyy * czz - cyz * cyz;
         if (!(I1 > VVS_R(0.0)) || !(I2 > I1 * I1 * VVS__COLLINEAR_REL))
             return VVS_ERR_DEGENERATE;
     }
     {
-        /* image points on one line (the target seen edge-on): same test on
-         * the 2x2 scatter of the pixels */
-        vvs_real mu = VVS_R(0.0), mv = VVS_R(0.0), suu = VVS_R(0.0), svv = VVS_R(0.0), suv = VVS_R(0.0);
-        vvs_real tr, det, disc, l1, l2;
-        for (i = 0; i < n; i++) {
-            mu += pts[i].img.x;
-            mv += pts[i].img.y;
-        }
-        mu /= (vvs_real)n;
-        mv /= (vvs_real)n;
-        for (i = 0; i < n; i++) {
-            vvs_real du = pts[i].img.x - mu, dv = pts[i].img.y - mv;
-            suu += du * du;
-            svv += dv * dv;
-            suv += du * dv;
-        }
-        tr = suu + svv;
-        det = suu * svv - suv * suv;
-        disc = vvs__sqrt(vvs__max(tr * tr * VVS_R(0.25) - det, VVS_R(0.0)));
-        l1 = tr * VVS_R(0.5) + disc;
-        l2 = det / (l1 > VVS_R(0.0) ? l1 : VVS_R(1.0));
-        if (!(l1 > VVS_R(0.0)) || !(l2 > l1 * VVS__COLLINEAR_REL))
+        /* pixels on one line (the target seen edge-on): det / trace^2 of
+         * the 2x2 scatter measures l2 / l1 the same way */
+        vvs_real cuu = M[0] - m[0] * m[0] * inv, cuv = M[1] - m[0] * m[1] * inv, cvv = M[2] - m[1] * m[1] * inv;
+        vvs_real tr = cuu + cvv, det = cuu * cvv - cuv * cuv;
+        if (!(tr > VVS_R(0.0)) || !(det > tr * tr * VVS__COLLINEAR_REL))
             return VVS_ERR_DEGENERATE;
     }
     return VVS_OK;

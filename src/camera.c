@@ -164,6 +164,11 @@ vvs_err vvs_camera_undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec
         return VVS_ERR_INVALID;
     if (!vvs__finite(pix->x) || !vvs__finite(pix->y))
         return VVS_ERR_NONFINITE;
+    return vvs__undistort(cam, pix, xn);
+}
+
+vvs_err vvs__undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn)
+{
     switch (cam->model) {
     case VVS_MODEL_RADIAL:
     case VVS_MODEL_WENG:

@@ -19,4 +19,7 @@ void vvs__brown_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix, vv
                         vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
 vvs_err vvs__brown_undistort(const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn);
 
+/* vvs_camera_undistort without argument checks (callers checked cam). */
+vvs_err vvs__undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn);
+
 #endif

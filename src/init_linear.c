@@ -7,6 +7,7 @@
 #include "solver.h"
 #include "linalg.h"
 #include "vmath.h"
+#include "camera_models.h"
 
 #ifdef VVS_USE_FLOAT
 #define PLANAR_REL 1e-5f /* smallest/largest variance of a planar target */
@@ -64,7 +65,7 @@ static vvs_err image_point(const vvs_camera *cam, const vvs_point *p, vvs_real *
         *y = p->img.y;
         return VVS_OK;
     }
-    if (vvs_camera_undistort(cam, &p->img, &xn) != VVS_OK)
+    if (vvs__undistort(cam, &p->img, &xn) != VVS_OK)
         return VVS_ERR_DEGENERATE;
     *x = xn.x;
     *y = xn.y;
@@ -135,8 +136,9 @@ vvs_err vvs__homography(const vvs_point *pts, int32_t n, const vvs_mat3 *Q, cons
     To[1] = mb;
     To[2] = VVS_R(1.4142135623730951) / d;
     memset(a9, 0, sizeof a9);
+    memset(h, 0, sizeof h);
     for (i = 0; i < n; i++) {
-        vvs_real a, b, x, y, r0[9], r1[9];
+        vvs_real a, b, x, y, r0[8], r1[8];
         plane_point(&pts[i], Q, c, &a, &b);
         (void)image_point(cam, &pts[i], &x, &y);
         a = (a - To[0]) * To[2];
@@ -145,16 +147,26 @@ vvs_err vvs__homography(const vvs_point *pts, int32_t n, const vvs_mat3 *Q, cons
         y = (y - Ti[1]) * Ti[2];
         r0[0] = a; r0[1] = b; r0[2] = VVS_R(1.0);
         r0[3] = r0[4] = r0[5] = VVS_R(0.0);
-        r0[6] = -x * a; r0[7] = -x * b; r0[8] = -x;
+        r0[6] = -x * a; r0[7] = -x * b;
         r1[0] = r1[1] = r1[2] = VVS_R(0.0);
         r1[3] = a; r1[4] = b; r1[5] = VVS_R(1.0);
-        r1[6] = -y * a; r1[7] = -y * b; r1[8] = -y;
-        for (j = 0; j < 9; j++)
-            for (k = j; k < 9; k++)
-                a9[j * 9 + k] += r0[j] * r0[k] + r1[j] * r1[k];
+        r1[6] = -y * a; r1[7] = -y * b;
+        for (j = 0; j < 8; j++) {
+            for (k = j; k < 8; k++)
+                a9[j * 8 + k] += r0[j] * r0[k] + r1[j] * r1[k];
+            h[j] += r0[j] * x + r1[j] * y;
+        }
     }
-    if ((e = vvs__null_vector(9, a9, h)) != VVS_OK)
-        return e;
+    /* h33 = 1: in normalised coordinates the plane's centroid maps near
+     * the image centroid, so h33 dominates and the 8x8 solve is well posed
+     * (cheaper than the 9x9 eigenvector, same minimum after VVS) */
+    for (j = 0; j < 8; j++)
+        for (k = 0; k < j; k++)
+            a9[j * 8 + k] = a9[k * 8 + j];
+    if (vvs__chol(8, a9, 8) != VVS_OK)
+        return VVS_ERR_DEGENERATE;
+    vvs__chol_solve(8, a9, 8, h);
+    h[8] = VVS_R(1.0);
     for (j = 0; j < 3; j++)
         for (k = 0; k < 3; k++)
             Hn[j][k] = h[j * 3 + k];
@@ -214,24 +226,33 @@ vvs_err vvs__dlt(const vvs_point *pts, int32_t n, const vvs_camera *cam, vvs_rea
         return VVS_ERR_DEGENERATE;
     s = VVS_R(1.7320508075688772) / s;
     memset(a12, 0, sizeof a12);
+    memset(p, 0, sizeof p);
     for (i = 0; i < n; i++) {
         vvs_real X = (pts[i].obj.x - m[0]) * s, Y = (pts[i].obj.y - m[1]) * s;
-        vvs_real Z = (pts[i].obj.z - m[2]) * s, x, y, r0[12], r1[12];
+        vvs_real Z = (pts[i].obj.z - m[2]) * s, x, y, r0[11], r1[11];
         (void)image_point(cam, &pts[i], &x, &y);
         x = (x - Ti[0]) * Ti[2];
         y = (y - Ti[1]) * Ti[2];
         r0[0] = X; r0[1] = Y; r0[2] = Z; r0[3] = VVS_R(1.0);
         r0[4] = r0[5] = r0[6] = r0[7] = VVS_R(0.0);
-        r0[8] = -x * X; r0[9] = -x * Y; r0[10] = -x * Z; r0[11] = -x;
+        r0[8] = -x * X; r0[9] = -x * Y; r0[10] = -x * Z;
         r1[0] = r1[1] = r1[2] = r1[3] = VVS_R(0.0);
         r1[4] = X; r1[5] = Y; r1[6] = Z; r1[7] = VVS_R(1.0);
-        r1[8] = -y * X; r1[9] = -y * Y; r1[10] = -y * Z; r1[11] = -y;
-        for (j = 0; j < 12; j++)
-            for (k = j; k < 12; k++)
-                a12[j * 12 + k] += r0[j] * r0[k] + r1[j] * r1[k];
+        r1[8] = -y * X; r1[9] = -y * Y; r1[10] = -y * Z;
+        for (j = 0; j < 11; j++) {
+            for (k = j; k < 11; k++)
+                a12[j * 11 + k] += r0[j] * r0[k] + r1[j] * r1[k];
+            p[j] += r0[j] * x + r1[j] * y;
+        }
     }
-    if ((e = vvs__null_vector(12, a12, p)) != VVS_OK)
-        return e;
+    /* p34 = 1: the depth of the centroid, which is in front of the camera */
+    for (j = 0; j < 11; j++)
+        for (k = 0; k < j; k++)
+            a12[j * 11 + k] = a12[k * 11 + j];
+    if (vvs__chol(11, a12, 11) != VVS_OK)
+        return VVS_ERR_DEGENERATE;
+    vvs__chol_solve(11, a12, 11, p);
+    p[11] = VVS_R(1.0);
     for (j = 0; j < 3; j++)
         for (k = 0; k < 4; k++)
             Pn[j][k] = p[j * 4 + k];

@@ -17,24 +17,31 @@ static vvs_err check_pose(const vvs_pose *p)
     return vvs_pose_to_vec(p, v);
 }
 
-vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
-                       const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
+/* the pose solve on inputs already checked */
+static vvs_err pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
 {
     vvs_real work[POSE_WORK_LEN];
     vvs__fmap fm;
     vvs_camera c;
     vvs_view view;
+    memset(&fm, 0, sizeof fm); /* no free intrinsics */
+    c = *cam;
+    view.pts = pts;
+    view.n = n;
+    return vvs__engine(&c, &fm, &view, 1, pose, opts, work, POSE_WORK_LEN, rep, NULL);
+}
+
+vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                       const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
+{
     vvs_err e;
     if (rep)
         memset(rep, 0, sizeof *rep);
     if ((e = vvs_camera_check(cam)) != VVS_OK || (e = check_pose(pose)) != VVS_OK ||
         (e = vvs__check_points(pts, n)) != VVS_OK)
         return e;
-    memset(&fm, 0, sizeof fm); /* no free intrinsics */
-    c = *cam;
-    view.pts = pts;
-    view.n = n;
-    return vvs__engine(&c, &fm, &view, 1, pose, opts, work, POSE_WORK_LEN, rep, NULL);
+    return pose_solve(cam, pts, n, opts, pose, rep);
 }
 
 vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
@@ -83,14 +90,20 @@ vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_
     return VVS_OK;
 }
 
+/* The second planar minimum only sets the ambiguity ratio, so it gets a
+ * small budget; it is solved fully only if it beats the first. */
+#define ALT_BUDGET 4
+
 vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
                           const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
                           vvs_real *ambiguity)
 {
-    vvs_pose cand[2], best;
+    vvs_pose cand[2];
     vvs_report r[2];
+    vvs_solve_opts ob;
     vvs_err e, ec[2];
-    int32_t planar = 0, k, nc, ib = -1;
+    int32_t planar = 0, ib = 0;
+    vvs_real amb = VVS_R(0.0);
     if (rep)
         memset(rep, 0, sizeof *rep);
     if (!pose)
@@ -98,30 +111,51 @@ vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n
     e = vvs_pose_init(cam, pts, n, &cand[0], &cand[1], &planar);
     if (e != VVS_OK)
         return e;
-    nc = planar ? 2 : 1;
-    for (k = 0; k < nc; k++) {
-        ec[k] = vvs_pose_solve(cam, pts, n, opts, &cand[k], &r[k]);
-        if (ec[k] == VVS_OK && (ib < 0 || r[k].err.rms_px < r[ib].err.rms_px))
-            ib = k;
+    if (planar) {
+        vvs_err_stats s0, s1;
+        vvs_real ang, dist;
+        vvs_pose_distance(&cand[0], &cand[1], &ang, &dist);
+        planar = ang > VVS_R(1e-6); /* fronto-parallel: one candidate */
+        if (planar && vvs_reproj_stats(cam, &cand[0], pts, n, &s0) == VVS_OK &&
+            vvs_reproj_stats(cam, &cand[1], pts, n, &s1) == VVS_OK && s1.rms_px < s0.rms_px) {
+            vvs_pose t = cand[0];
+            cand[0] = cand[1];
+            cand[1] = t;
+        }
     }
-    if (ib < 0) {
-        if (rep)
-            *rep = r[0];
-        return ec[0];
-    }
-    best = cand[ib];
-    if (ambiguity) {
-        *ambiguity = VVS_R(0.0);
-        if (nc == 2 && ec[1 - ib] == VVS_OK) {
+    ec[0] = pose_solve(cam, pts, n, opts, &cand[0], &r[0]);
+    if (planar) {
+        if (opts)
+            ob = *opts;
+        else
+            memset(&ob, 0, sizeof ob);
+        if (ob.max_iter == 0 || ob.max_iter > ALT_BUDGET)
+            ob.max_iter = ALT_BUDGET;
+        ob.budget_ok = 1;
+        ec[1] = pose_solve(cam, pts, n, &ob, &cand[1], &r[1]);
+        if (ec[1] == VVS_OK && (ec[0] != VVS_OK || r[1].err.rms_px < r[0].err.rms_px)) {
+            /* the second start is the better minimum: finish it */
+            ec[1] = pose_solve(cam, pts, n, opts, &cand[1], &r[1]);
+            if (ec[1] == VVS_OK && (ec[0] != VVS_OK || r[1].err.rms_px < r[0].err.rms_px))
+                ib = 1;
+        }
+        if (ec[0] == VVS_OK && ec[1] == VVS_OK) {
             vvs_real ang, dist;
             vvs_pose_distance(&cand[0], &cand[1], &ang, &dist);
-            /* both starts reached the same minimum: no second one found */
+            /* both starts at the same minimum: no second one found */
             if (ang > VVS_R(1e-3) && r[1 - ib].err.rms_px > VVS_R(0.0))
-                *ambiguity = r[ib].err.rms_px / r[1 - ib].err.rms_px;
+                amb = r[ib].err.rms_px / r[1 - ib].err.rms_px;
         }
+    }
+    if (ec[ib] != VVS_OK) {
+        if (rep)
+            *rep = r[ib];
+        return ec[ib];
     }
     if (rep)
         *rep = r[ib];
-    *pose = best;
+    if (ambiguity)
+        *ambiguity = amb;
+    *pose = cand[ib];
     return VVS_OK;
 }

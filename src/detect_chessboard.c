@@ -1,0 +1,936 @@
+/* detect_chessboard.c - chessboard detection and sub-pixel corners
+ * (see the theory in vvs/detect.h). */
+#include <string.h>
+#include "vvs/detect.h"
+#include "detect_internal.h"
+
+typedef vvs__cb_cand cand;
+
+#define RESP_R 4         /* ChESS ring radius, pixels */
+#define NMS_R 3          /* non-maximum suppression half window */
+#define RING_N 32        /* samples of the ring test */
+#define RING_R VVS_R(4.0) /* ring test radius, pixels */
+#define BORDER 7         /* candidates keep this far from the frame edge */
+#define MIN_DIST VVS_R(5.0) /* pixels: closer candidates are duplicates */
+#define MAX_AMBIGUOUS 14 /* ring samples near the mid level, of RING_N */
+#define TOL_OPPOSITE VVS_R(0.40) /* rad: two transitions of one line */
+#define MIN_SECTOR VVS_R(0.30)   /* rad: narrowest sector */
+#define LINK_SLOPE VVS_R(0.25)   /* lateral / along tolerance of a link */
+#define LINK_LATERAL VVS_R(1.5)  /* pixels added to it */
+#define EDGE_FRAC VVS_R(0.30)    /* edge test: fraction of the corner contrast */
+#define LEVEL_RATIO VVS_R(2.0)   /* largest contrast ratio of linked corners */
+#define LEVEL_FRAC VVS_R(0.5)    /* largest level difference / contrast */
+#define REFINE_MAX_ITER 12
+#define REFINE_MAX_WIN 8
+#define REFINE_MAX_MOVE VVS_R(2.0) /* pixels from the candidate */
+#define SMOOTH_SIN VVS_R(0.35)   /* largest turn between successive steps */
+#define STEP_RATIO VVS_R(2.0)    /* largest ratio of successive steps */
+
+#ifdef VVS_USE_FLOAT
+#define REFINE_EPS VVS_R(0.002)
+#else
+#define REFINE_EPS VVS_R(0.0005)
+#endif
+
+static const vvs_real ring_cs[RING_N][2] = {
+    {VVS_R(1.00000000000000000), VVS_R(0.00000000000000000)},
+    {VVS_R(0.98078528040323043), VVS_R(0.19509032201612825)},
+    {VVS_R(0.92387953251128674), VVS_R(0.38268343236508978)},
+    {VVS_R(0.83146961230254524), VVS_R(0.55557023301960218)},
+    {VVS_R(0.70710678118654757), VVS_R(0.70710678118654746)},
+    {VVS_R(0.55557023301960229), VVS_R(0.83146961230254524)},
+    {VVS_R(0.38268343236508984), VVS_R(0.92387953251128674)},
+    {VVS_R(0.19509032201612833), VVS_R(0.98078528040323043)},
+    {VVS_R(0.00000000000000000), VVS_R(1.00000000000000000)},
+    {VVS_R(-0.19509032201612819), VVS_R(0.98078528040323043)},
+    {VVS_R(-0.38268343236508973), VVS_R(0.92387953251128674)},
+    {VVS_R(-0.55557023301960196), VVS_R(0.83146961230254546)},
+    {VVS_R(-0.70710678118654746), VVS_R(0.70710678118654757)},
+    {VVS_R(-0.83146961230254535), VVS_R(0.55557023301960218)},
+    {VVS_R(-0.92387953251128674), VVS_R(0.38268343236508989)},
+    {VVS_R(-0.98078528040323043), VVS_R(0.19509032201612861)},
+    {VVS_R(-1.00000000000000000), VVS_R(0.00000000000000000)},
+    {VVS_R(-0.98078528040323043), VVS_R(-0.19509032201612836)},
+    {VVS_R(-0.92387953251128685), VVS_R(-0.38268343236508967)},
+    {VVS_R(-0.83146961230254546), VVS_R(-0.55557023301960196)},
+    {VVS_R(-0.70710678118654768), VVS_R(-0.70710678118654746)},
+    {VVS_R(-0.55557023301960218), VVS_R(-0.83146961230254524)},
+    {VVS_R(-0.38268343236509034), VVS_R(-0.92387953251128652)},
+    {VVS_R(-0.19509032201612866), VVS_R(-0.98078528040323032)},
+    {VVS_R(0.00000000000000000), VVS_R(-1.00000000000000000)},
+    {VVS_R(0.19509032201612830), VVS_R(-0.98078528040323043)},
+    {VVS_R(0.38268343236509000), VVS_R(-0.92387953251128663)},
+    {VVS_R(0.55557023301960184), VVS_R(-0.83146961230254546)},
+    {VVS_R(0.70710678118654735), VVS_R(-0.70710678118654768)},
+    {VVS_R(0.83146961230254524), VVS_R(-0.55557023301960218)},
+    {VVS_R(0.92387953251128652), VVS_R(-0.38268343236509039)},
+    {VVS_R(0.98078528040323032), VVS_R(-0.19509032201612872)},
+};
+
+/* ChESS ring of radius 4 by increasing angle (x right, y down); entry
+ * k + 8 is opposite k, k + 4 is a quarter turn on. */
+static const int8_t resp_ring[16][2] = {
+    {4, 0}, {4, 2}, {3, 3}, {2, 4}, {0, 4}, {-2, 4}, {-3, 3}, {-4, 2},
+    {-4, 0}, {-4, -2}, {-3, -3}, {-2, -4}, {0, -4}, {2, -4}, {3, -3}, {4, -2},
+};
+
+/* Workspace carving: each region is rounded up to the alignment of a real. */
+static size_t align_up(size_t n)
+{
+    size_t a = sizeof(vvs_real) > sizeof(int32_t) ? sizeof(vvs_real) : sizeof(int32_t);
+    return (n + a - 1) / a * a;
+}
+
+typedef struct det {
+    dm_view v;
+    int32_t rows, cols, n;
+    int32_t min_contrast;
+    int32_t refine_win;
+    cand *c;          /* candidates */
+    int32_t nc, cap;
+    int32_t *queue;   /* cap entries */
+    int32_t *lattice; /* n entries */
+    int32_t *resp;    /* VVS__CB_RESP_ROWS x w */
+} det;
+
+/* ---------------------------------------------------------------------- */
+/* 1. Candidates                                                           */
+
+static int32_t iabs32(int32_t a) { return a < 0 ? -a : a; }
+
+static vvs_real dist2_(vvs_real ax, vvs_real ay, vvs_real bx, vvs_real by)
+{
+    return (ax - bx) * (ax - bx) + (ay - by) * (ay - by);
+}
+
+/* ChESS response of one row y (inside [RESP_R, h - RESP_R)); 0 elsewhere. */
+static void response_row(const det *d, int32_t y, const ptrdiff_t *off, int32_t *out)
+{
+    const dm_view *v = &d->v;
+    const uint8_t *row = v->p + (ptrdiff_t)y * v->rs;
+    int32_t x, w = v->w, pre = d->min_contrast, thr = 2 * d->min_contrast;
+    memset(out, 0, (size_t)w * sizeof(int32_t));
+    for (x = RESP_R; x < w - RESP_R; x++) {
+        const uint8_t *b = row + (ptrdiff_t)x * v->ps;
+        int32_t s0, s1, s2, s3, sr, dr, sum, loc, mr, r, k;
+        int32_t i0 = b[off[0]], i4 = b[off[4]], i8 = b[off[8]], i12 = b[off[12]];
+        int32_t i2 = b[off[2]], i6 = b[off[6]], i10 = b[off[10]], i14 = b[off[14]];
+        int32_t i1, i3, i5, i7, i9, i11, i13, i15;
+        s0 = i0 + i8 - i4 - i12;
+        s2 = i2 + i10 - i6 - i14;
+        if (iabs32(s0) + iabs32(s2) < pre)
+            continue;
+        i1 = b[off[1]];
+        i3 = b[off[3]];
+        i5 = b[off[5]];
+        i7 = b[off[7]];
+        i9 = b[off[9]];
+        i11 = b[off[11]];
+        i13 = b[off[13]];
+        i15 = b[off[15]];
+        s1 = i1 + i9 - i5 - i13;
+        s3 = i3 + i11 - i7 - i15;
+        sr = iabs32(s0) + iabs32(s1) + iabs32(s2) + iabs32(s3);
+        dr = iabs32(i0 - i8) + iabs32(i1 - i9) + iabs32(i2 - i10) + iabs32(i3 - i11) +
+             iabs32(i4 - i12) + iabs32(i5 - i13) + iabs32(i6 - i14) + iabs32(i7 - i15);
+        sum = i0 + i1 + i2 + i3 + i4 + i5 + i6 + i7 + i8 + i9 + i10 + i11 + i12 + i13 + i14 + i15;
+        loc = (int32_t)b[0] + b[-v->ps] + b[v->ps] + b[-v->rs] + b[v->rs];
+        mr = iabs32(5 * sum - 16 * loc) / 5;
+        r = sr - dr - mr;
+        k = r >= thr ? r : 0;
+        out[x] = k;
+    }
+}
+
+/* Ring samples around (cx, cy): the angles tr[0..3] (increasing) of
+ * exactly four dark/bright transitions, the colour after tr[0], the mean
+ * dark and bright levels.  Returns 1 if the ring shows an X pattern. */
+typedef struct ring_res {
+    vvs_real tr[5];   /* radians */
+    vvs_real pt[4][2]; /* unit vectors towards the transitions */
+    vvs_real lo, hi;
+    int32_t col0;
+} ring_res;
+
+static int ring_sample(const det *d, vvs_real cx, vvs_real cy, ring_res *rr)
+{
+    vvs_real s[RING_N], lo = VVS_R(1e9), hi = VVS_R(-1e9), mid, hy;
+    vvs_real sum_lo = VVS_R(0.0), sum_hi = VVS_R(0.0);
+    int32_t st[RING_N], k, k0 = -1, cur, last, step, ntr = 0, namb = 0, n_lo = 0, n_hi = 0;
+    for (k = 0; k < RING_N; k++) {
+        s[k] = dm_bilinear(&d->v, cx + RING_R * ring_cs[k][0], cy + RING_R * ring_cs[k][1]);
+        if (s[k] < lo)
+            lo = s[k];
+        if (s[k] > hi)
+            hi = s[k];
+    }
+    if (hi - lo < (vvs_real)d->min_contrast)
+        return 0;
+    mid = VVS_R(0.5) * (lo + hi);
+    hy = VVS_R(0.15) * (hi - lo);
+    for (k = 0; k < RING_N; k++) {
+        st[k] = s[k] > mid + hy ? 1 : (s[k] < mid - hy ? -1 : 0);
+        if (st[k] == 0)
+            namb++;
+        else if (k0 < 0)
+            k0 = k;
+        if (st[k] > 0) {
+            sum_hi += s[k];
+            n_hi++;
+        } else if (st[k] < 0) {
+            sum_lo += s[k];
+            n_lo++;
+        }
+    }
+    if (k0 < 0 || namb > MAX_AMBIGUOUS || n_lo == 0 || n_hi == 0)
+        return 0;
+    cur = st[k0];
+    last = 0;
+    rr->col0 = 0;
+    for (step = 1; step <= RING_N; step++) {
+        int32_t kk = (k0 + step) % RING_N, j, jc = last;
+        vvs_real frac = VVS_R(0.5);
+        if (st[kk] == 0)
+            continue;
+        if (st[kk] == cur) {
+            last = step;
+            continue;
+        }
+        /* crossing of mid after the last sample still on the old side */
+        for (j = last; j < step; j++) {
+            vvs_real a = s[(k0 + j) % RING_N] - mid, b = s[(k0 + j + 1) % RING_N] - mid;
+            if (a * (vvs_real)cur > VVS_R(0.0) && b * (vvs_real)cur <= VVS_R(0.0)) {
+                jc = j;
+                frac = a / (a - b);
+            }
+        }
+        if (ntr == 4)
+            return 0;
+        {
+            /* point on the ring between samples jc and jc + 1 (no trig calls) */
+            const vvs_real *u0 = ring_cs[(k0 + jc) % RING_N], *u1 = ring_cs[(k0 + jc + 1) % RING_N];
+            vvs_real px = u0[0] + frac * (u1[0] - u0[0]), py = u0[1] + frac * (u1[1] - u0[1]);
+            vvs_real l = vvs__sqrt(px * px + py * py), ang = vvs__atan2(py, px);
+            vvs_real base = (vvs_real)(k0 + jc) * (DM_TWO_PI / (vvs_real)RING_N);
+            rr->pt[ntr][0] = px / l;
+            rr->pt[ntr][1] = py / l;
+            /* continuous angle: the sample's angle plus the offset within the step */
+            rr->tr[ntr] = base + dm_wrap(ang - base);
+            ntr++;
+        }
+        if (ntr == 1)
+            rr->col0 = st[kk];
+        cur = st[kk];
+        last = step;
+    }
+    if (ntr != 4)
+        return 0;
+    rr->tr[4] = rr->tr[0] + DM_TWO_PI;
+    for (k = 0; k < 4; k++)
+        if (rr->tr[k + 1] - rr->tr[k] < MIN_SECTOR)
+            return 0;
+    rr->lo = sum_lo / (vvs_real)n_lo;
+    rr->hi = sum_hi / (vvs_real)n_hi;
+    return 1;
+}
+
+/* Ring test near (cx, cy): the ring is re-centred (twice at most) on the
+ * intersection of the two chords joining opposite transitions, then its
+ * transitions must be pairwise opposite (two lines through the centre).
+ * Fills the geometry and colour fields of *c; returns 1 on success. */
+static int ring_test(const det *d, vvs_real cx, vvs_real cy, cand *c)
+{
+    ring_res rr;
+    vvs_real x0 = cx, y0 = cy;
+    int32_t it;
+    for (it = 0;; it++) {
+        vvs_real p[4][2], ex, ey, fx, fy, gx, gy, den, sp, nx, ny;
+        int32_t k;
+        if (!ring_sample(d, cx, cy, &rr))
+            return 0;
+        if (it == 2)
+            break;
+        for (k = 0; k < 4; k++) {
+            p[k][0] = cx + RING_R * rr.pt[k][0];
+            p[k][1] = cy + RING_R * rr.pt[k][1];
+        }
+        ex = p[2][0] - p[0][0];
+        ey = p[2][1] - p[0][1];
+        fx = p[3][0] - p[1][0];
+        fy = p[3][1] - p[1][1];
+        gx = p[1][0] - p[0][0];
+        gy = p[1][1] - p[0][1];
+        den = ex * fy - ey * fx;
+        if (vvs__fabs(den) < VVS_R(0.2) * RING_R * RING_R)
+            return 0;
+        sp = (gx * fy - gy * fx) / den;
+        nx = p[0][0] + sp * ex;
+        ny = p[0][1] + sp * ey;
+        if (dist2_(nx, ny, x0, y0) > VVS_R(4.0))
+            return 0;
+        if (dist2_(nx, ny, cx, cy) < VVS_R(0.04)) {
+            cx = nx;
+            cy = ny;
+            if (!ring_sample(d, cx, cy, &rr))
+                return 0;
+            break;
+        }
+        cx = nx;
+        cy = ny;
+        if (cx < (vvs_real)(BORDER - 2) || cy < (vvs_real)(BORDER - 2) ||
+            cx > (vvs_real)(d->v.w - BORDER + 1) || cy > (vvs_real)(d->v.h - BORDER + 1))
+            return 0;
+    }
+    if (vvs__fabs(rr.tr[2] - rr.tr[0] - DM_PI) > TOL_OPPOSITE ||
+        vvs__fabs(rr.tr[3] - rr.tr[1] - DM_PI) > TOL_OPPOSITE)
+        return 0;
+    /* line directions: the chords between opposite transitions */
+    for (it = 0; it < 2; it++) {
+        vvs_real ux = rr.pt[it][0] - rr.pt[it + 2][0], uy = rr.pt[it][1] - rr.pt[it + 2][1];
+        vvs_real l = vvs__sqrt(ux * ux + uy * uy);
+        c->dir[it][0] = ux / l;
+        c->dir[it][1] = uy / l;
+    }
+    c->dir[2][0] = -c->dir[0][0];
+    c->dir[2][1] = -c->dir[0][1];
+    c->dir[3][0] = -c->dir[1][0];
+    c->dir[3][1] = -c->dir[1][1];
+    c->pol = rr.col0;
+    c->lo = rr.lo;
+    c->hi = rr.hi;
+    c->x = cx;
+    c->y = cy;
+    return 1;
+}
+
+/* Min-heap of candidates by response. */
+static void heap_push(det *d, const cand *nc)
+{
+    cand *h = d->c;
+    int32_t i;
+    if (d->nc < d->cap) {
+        i = d->nc++;
+        while (i > 0) {
+            int32_t p = (i - 1) / 2;
+            if (h[p].resp <= nc->resp)
+                break;
+            h[i] = h[p];
+            i = p;
+        }
+        h[i] = *nc;
+        return;
+    }
+    if (nc->resp <= h[0].resp)
+        return;
+    i = 0;
+    for (;;) {
+        int32_t l = 2 * i + 1, r = l + 1, m = i;
+        int32_t vm = nc->resp;
+        if (l < d->nc && h[l].resp < vm) {
+            m = l;
+            vm = h[l].resp;
+        }
+        if (r < d->nc && h[r].resp < vm)
+            m = r;
+        if (m == i)
+            break;
+        h[i] = h[m];
+        i = m;
+    }
+    h[i] = *nc;
+}
+
+static const int32_t *resp_line(const det *d, int32_t y)
+{
+    return d->resp + (size_t)(y % VVS__CB_RESP_ROWS) * (size_t)d->v.w;
+}
+
+static void scan(det *d)
+{
+    ptrdiff_t off[16];
+    int32_t k, y, w = d->v.w, h = d->v.h;
+    for (k = 0; k < 16; k++)
+        off[k] = (ptrdiff_t)resp_ring[k][1] * d->v.rs + (ptrdiff_t)resp_ring[k][0] * d->v.ps;
+    d->nc = 0;
+    for (y = 0; y < h + NMS_R; y++) {
+        int32_t *line = d->resp + (size_t)(y % VVS__CB_RESP_ROWS) * (size_t)w;
+        int32_t yc = y - NMS_R, x;
+        if (y >= RESP_R && y < h - RESP_R)
+            response_row(d, y, off, line);
+        else
+            memset(line, 0, (size_t)w * sizeof(int32_t));
+        if (yc < BORDER || yc >= h - BORDER)
+            continue;
+        {
+            const int32_t *lc = resp_line(d, yc);
+            for (x = BORDER; x < w - BORDER; x++) {
+                int32_t v = lc[x], dy, dx, ismax = 1;
+                if (v <= 0)
+                    continue;
+                for (dy = -NMS_R; dy <= NMS_R && ismax; dy++) {
+                    const int32_t *l = resp_line(d, yc + dy);
+                    for (dx = -NMS_R; dx <= NMS_R; dx++) {
+                        int32_t u = l[x + dx];
+                        if (u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0)))) {
+                            ismax = 0;
+                            break;
+                        }
+                    }
+                }
+                if (ismax) {
+                    /* sub-pixel peak by a parabola in x and in y */
+                    const int32_t *lu = resp_line(d, yc - 1), *ld = resp_line(d, yc + 1);
+                    vvs_real fx = VVS_R(0.0), fy = VVS_R(0.0);
+                    int32_t ax = lc[x - 1] - 2 * v + lc[x + 1], ay = lu[x] - 2 * v + ld[x];
+                    cand c;
+                    if (ax < 0)
+                        fx = (vvs_real)(lc[x - 1] - lc[x + 1]) / (VVS_R(2.0) * (vvs_real)ax);
+                    if (ay < 0)
+                        fy = (vvs_real)(lu[x] - ld[x]) / (VVS_R(2.0) * (vvs_real)ay);
+                    fx = fx > VVS_R(0.5) ? VVS_R(0.5) : (fx < VVS_R(-0.5) ? VVS_R(-0.5) : fx);
+                    fy = fy > VVS_R(0.5) ? VVS_R(0.5) : (fy < VVS_R(-0.5) ? VVS_R(-0.5) : fy);
+                    memset(&c, 0, sizeof c);
+                    if (ring_test(d, (vvs_real)x + fx, (vvs_real)yc + fy, &c)) {
+                        c.resp = v;
+                        heap_push(d, &c);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/* Drop candidates closer than MIN_DIST to a stronger one; keep order. */
+static void dedupe(det *d)
+{
+    int32_t i, j, m = 0;
+    for (i = 0; i < d->nc; i++) {
+        int keep = 1;
+        for (j = 0; j < d->nc && keep; j++) {
+            vvs_real dx, dy;
+            if (j == i)
+                continue;
+            dx = d->c[i].x - d->c[j].x;
+            dy = d->c[i].y - d->c[j].y;
+            if (dx * dx + dy * dy < MIN_DIST * MIN_DIST &&
+                (d->c[j].resp > d->c[i].resp || (d->c[j].resp == d->c[i].resp && j < i)))
+                keep = 0;
+        }
+        d->queue[i] = keep;
+    }
+    for (i = 0; i < d->nc; i++)
+        if (d->queue[i])
+            d->c[m++] = d->c[i];
+    d->nc = m;
+}
+
+/* ---------------------------------------------------------------------- */
+/* 2. Links                                                                */
+
+/* colour of the sector from half-line k to k + 1: +1 bright, -1 dark */
+static int32_t sector(const cand *c, int32_t k) { return (k & 1) ? -c->pol : c->pol; }
+
+/* The segment a -> b (along a's half-line k) is an edge with a's sector k
+ * on its increasing-angle side. */
+static int edge_test(const det *d, const cand *a, const cand *b, int32_t k)
+{
+    vvs_real dx = b->x - a->x, dy = b->y - a->y, L = vvs__sqrt(dx * dx + dy * dy);
+    vvs_real nx, ny, hh, need;
+    int32_t i, sgn = sector(a, k);
+    static const vvs_real ts[3] = {VVS_R(0.3), VVS_R(0.5), VVS_R(0.7)};
+    nx = -dy / L;
+    ny = dx / L;
+    hh = VVS_R(0.2) * L;
+    hh = hh < VVS_R(1.5) ? VVS_R(1.5) : (hh > VVS_R(3.0) ? VVS_R(3.0) : hh);
+    need = EDGE_FRAC * vvs__min(a->hi - a->lo, b->hi - b->lo);
+    for (i = 0; i < 3; i++) {
+        vvs_real px = a->x + ts[i] * dx, py = a->y + ts[i] * dy;
+        vvs_real ip = dm_bilinear(&d->v, px + hh * nx, py + hh * ny);
+        vvs_real im = dm_bilinear(&d->v, px - hh * nx, py - hh * ny);
+        if ((ip - im) * (vvs_real)sgn < need)
+            return 0;
+    }
+    return 1;
+}
+
+static int along_ok(vvs_real ex, vvs_real ey, vvs_real dx, vvs_real dy)
+{
+    vvs_real along = ex * dx + ey * dy, lat = vvs__fabs(ex * dy - ey * dx);
+    return along > VVS_R(0.0) && lat <= LINK_SLOPE * along + LINK_LATERAL;
+}
+
+/* Neighbouring corners see the same two squares' colours: similar dark and
+ * bright levels (lighting varies slowly across one square). */
+static int levels_match(const cand *a, const cand *b)
+{
+    vvs_real ca = a->hi - a->lo, cb = b->hi - b->lo, cm = vvs__max(ca, cb);
+    return ca < LEVEL_RATIO * cb && cb < LEVEL_RATIO * ca &&
+           vvs__fabs(a->lo - b->lo) < LEVEL_FRAC * cm && vvs__fabs(a->hi - b->hi) < LEVEL_FRAC * cm;
+}
+
+static void link_all(det *d)
+{
+    int32_t i, j, k;
+    for (i = 0; i < d->nc; i++)
+        for (k = 0; k < 4; k++) {
+            d->c[i].link[k] = -1;
+            d->c[i].back[k] = -1;
+        }
+    for (i = 0; i < d->nc; i++) {
+        cand *a = &d->c[i];
+        for (k = 0; k < 4; k++) {
+            int32_t best = -1, bm = -1;
+            vvs_real bestL2 = VVS_R(0.0);
+            for (j = 0; j < d->nc; j++) {
+                const cand *b = &d->c[j];
+                vvs_real dx = b->x - a->x, dy = b->y - a->y, L2 = dx * dx + dy * dy;
+                vvs_real bd = VVS_R(-2.0);
+                int32_t m, mm = -1;
+                if (j == i || L2 < MIN_DIST * MIN_DIST)
+                    continue;
+                if (best >= 0 && L2 >= bestL2)
+                    continue;
+                if (!along_ok(a->dir[k][0], a->dir[k][1], dx, dy))
+                    continue;
+                if (!levels_match(a, b))
+                    continue;
+                for (m = 0; m < 4; m++) {
+                    vvs_real dd = -(b->dir[m][0] * dx + b->dir[m][1] * dy);
+                    if (dd > bd) {
+                        bd = dd;
+                        mm = m;
+                    }
+                }
+                if (!along_ok(b->dir[mm][0], b->dir[mm][1], -dx, -dy))
+                    continue;
+                /* the square ahead (between global G and G + 1) changes colour */
+                if (sector(b, (mm + 2) & 3) != -sector(a, k))
+                    continue;
+                best = j;
+                bm = mm;
+                bestL2 = L2;
+            }
+            if (best >= 0 && edge_test(d, a, &d->c[best], k)) {
+                a->link[k] = best;
+                a->back[k] = bm;
+            }
+        }
+    }
+    /* keep mutual links only */
+    for (i = 0; i < d->nc; i++)
+        for (k = 0; k < 4; k++) {
+            int32_t q = d->c[i].link[k], m = d->c[i].back[k];
+            if (q >= 0 && (d->c[q].link[m] != i || d->c[q].back[m] != k)) {
+                d->c[i].link[k] = -2; /* marked; cleared below */
+            }
+        }
+    for (i = 0; i < d->nc; i++)
+        for (k = 0; k < 4; k++)
+            if (d->c[i].link[k] == -2)
+                d->c[i].link[k] = -1;
+}
+
+/* ---------------------------------------------------------------------- */
+/* 3. Components                                                           */
+
+static const int32_t step_i[4] = {0, 1, 0, -1}; /* global direction G: lattice step */
+static const int32_t step_j[4] = {1, 0, -1, 0};
+
+/* Breadth-first walk from seed; returns the size, or -1 if inconsistent. */
+static int32_t walk(det *d, int32_t seed, int32_t comp, int32_t *imin, int32_t *imax,
+                    int32_t *jmin, int32_t *jmax)
+{
+    int32_t head = 0, tail = 0, lim = 2 * (d->rows > d->cols ? d->rows : d->cols);
+    int32_t bad = 0;
+    cand *s = &d->c[seed];
+    s->comp = comp;
+    s->gi = s->gj = 0;
+    s->off = 0;
+    *imin = *imax = *jmin = *jmax = 0;
+    d->queue[tail++] = seed;
+    while (head < tail) {
+        cand *a = &d->c[d->queue[head++]];
+        int32_t k;
+        for (k = 0; k < 4; k++) {
+            int32_t q = a->link[k], G, gi, gj, off;
+            cand *b;
+            if (q < 0)
+                continue;
+            G = (k + a->off) & 3;
+            gi = a->gi + step_i[G];
+            gj = a->gj + step_j[G];
+            off = (G + 2 - a->back[k]) & 3;
+            b = &d->c[q];
+            if (b->comp != comp) {
+                b->comp = comp;
+                b->gi = gi;
+                b->gj = gj;
+                b->off = off;
+                d->queue[tail++] = q;
+                if (gi < *imin)
+                    *imin = gi;
+                if (gi > *imax)
+                    *imax = gi;
+                if (gj < *jmin)
+                    *jmin = gj;
+                if (gj > *jmax)
+                    *jmax = gj;
+                if (*imax - *imin >= lim || *jmax - *jmin >= lim)
+                    bad = 1;
+            } else if (b->gi != gi || b->gj != gj || b->off != off) {
+                bad = 1;
+            }
+        }
+    }
+    return bad ? -1 : tail;
+}
+
+/* ---------------------------------------------------------------------- */
+/* 4. Ordering, colour, refinement                                         */
+
+/* Lattice cell (a along G0, b along G1) of model corner (i, j) under
+ * rotation r; A x B lattice. */
+static void model_to_lattice(int32_t r, int32_t A, int32_t B, int32_t i, int32_t j, int32_t *a,
+                             int32_t *b)
+{
+    switch (r) {
+    case 0: *a = j; *b = i; break;
+    case 1: *a = A - 1 - i; *b = j; break;
+    case 2: *a = A - 1 - j; *b = B - 1 - i; break;
+    default: *a = i; *b = B - 1 - j; break;
+    }
+}
+
+static const cand *corner_at(const det *d, int32_t r, int32_t A, int32_t B, int32_t i, int32_t j)
+{
+    int32_t a, b;
+    model_to_lattice(r, A, B, i, j, &a, &b);
+    return &d->c[d->lattice[b * A + a]];
+}
+
+/* Colour check of ordering r: every model square (p, q) must be dark when
+ * p + q is even, bright when odd, against the mid level of its corners.
+ * Returns 1 if all squares agree. */
+static int colour_ok(const det *d, int32_t r, int32_t A, int32_t B)
+{
+    int32_t i, j, k;
+    for (i = 0; i + 1 < d->rows; i++)
+        for (j = 0; j + 1 < d->cols; j++) {
+            const cand *q[4];
+            vvs_real cx = VVS_R(0.0), cy = VVS_R(0.0), mid = VVS_R(0.0), con = VVS_R(1e9), val;
+            q[0] = corner_at(d, r, A, B, i, j);
+            q[1] = corner_at(d, r, A, B, i, j + 1);
+            q[2] = corner_at(d, r, A, B, i + 1, j);
+            q[3] = corner_at(d, r, A, B, i + 1, j + 1);
+            for (k = 0; k < 4; k++) {
+                cx += q[k]->x;
+                cy += q[k]->y;
+                mid += q[k]->lo + q[k]->hi;
+                con = vvs__min(con, q[k]->hi - q[k]->lo);
+            }
+            cx *= VVS_R(0.25);
+            cy *= VVS_R(0.25);
+            mid *= VVS_R(0.125);
+            val = dm_bilinear(&d->v, cx, cy);
+            for (k = 0; k < 4; k++)
+                val += dm_bilinear(&d->v, cx + VVS_R(0.25) * (q[k]->x - cx),
+                                   cy + VVS_R(0.25) * (q[k]->y - cy));
+            val *= VVS_R(0.2);
+            if (((i + j) & 1) == 0) {
+                if (!(val < mid - VVS_R(0.2) * con))
+                    return 0;
+            } else if (!(val > mid + VVS_R(0.2) * con)) {
+                return 0;
+            }
+        }
+    return 1;
+}
+
+/* Sub-pixel corner near (*x, *y) with half window hw. */
+static int refine_corner(const det *d, int32_t hw, vvs_real *x, vvs_real *y)
+{
+    int32_t gx[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
+    int32_t gy[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
+    int32_t ix = (int32_t)dm_floor(*x + VVS_R(0.5)), iy = (int32_t)dm_floor(*y + VVS_R(0.5));
+    int32_t R = hw + 1, n = 2 * R + 1, u, v, it;
+    vvs_real qx = *x - (vvs_real)ix, qy = *y - (vvs_real)iy, inv = VVS_R(1.0) / (vvs_real)(hw * hw);
+    if (ix - R - 1 < 0 || iy - R - 1 < 0 || ix + R + 1 >= d->v.w || iy + R + 1 >= d->v.h)
+        return 0;
+    for (v = -R; v <= R; v++)
+        for (u = -R; u <= R; u++) {
+            int32_t X = ix + u, Y = iy + v;
+            const dm_view *m = &d->v;
+            int32_t a = dm_px(m, X + 1, Y - 1) - dm_px(m, X - 1, Y - 1);
+            int32_t b = dm_px(m, X + 1, Y) - dm_px(m, X - 1, Y);
+            int32_t c = dm_px(m, X + 1, Y + 1) - dm_px(m, X - 1, Y + 1);
+            int32_t e = dm_px(m, X - 1, Y + 1) - dm_px(m, X - 1, Y - 1);
+            int32_t f = dm_px(m, X, Y + 1) - dm_px(m, X, Y - 1);
+            int32_t g = dm_px(m, X + 1, Y + 1) - dm_px(m, X + 1, Y - 1);
+            gx[(v + R) * n + (u + R)] = 3 * a + 10 * b + 3 * c;
+            gy[(v + R) * n + (u + R)] = 3 * e + 10 * f + 3 * g;
+        }
+    for (it = 0; it < REFINE_MAX_ITER; it++) {
+        vvs_real a11 = VVS_R(0.0), a12 = VVS_R(0.0), a22 = VVS_R(0.0), b1 = VVS_R(0.0),
+                 b2 = VVS_R(0.0), det2, nx, ny;
+        for (v = -R; v <= R; v++)
+            for (u = -R; u <= R; u++) {
+                vvs_real du = (vvs_real)u - qx, dv = (vvs_real)v - qy, r2 = du * du + dv * dv, wgt;
+                vvs_real fx = (vvs_real)gx[(v + R) * n + (u + R)] * VVS_R(0.03125);
+                vvs_real fy = (vvs_real)gy[(v + R) * n + (u + R)] * VVS_R(0.03125);
+                vvs_real gxx, gxy, gyy;
+                if (r2 > (vvs_real)(hw * hw) * VVS_R(1.0) + VVS_R(0.5))
+                    continue;
+                wgt = dm_exp(-r2 * inv);
+                gxx = wgt * fx * fx;
+                gxy = wgt * fx * fy;
+                gyy = wgt * fy * fy;
+                a11 += gxx;
+                a12 += gxy;
+                a22 += gyy;
+                b1 += gxx * (vvs_real)u + gxy * (vvs_real)v;
+                b2 += gxy * (vvs_real)u + gyy * (vvs_real)v;
+            }
+        det2 = a11 * a22 - a12 * a12;
+        if (!(det2 > VVS_R(1e-4) * (a11 + a22) * (a11 + a22)))
+            return 0;
+        nx = (a22 * b1 - a12 * b2) / det2;
+        ny = (a11 * b2 - a12 * b1) / det2;
+        if (!vvs__finite(nx) || !vvs__finite(ny))
+            return 0;
+        if (vvs__fabs(nx) > (vvs_real)hw || vvs__fabs(ny) > (vvs_real)hw)
+            return 0;
+        if (vvs__fabs(nx - qx) < REFINE_EPS && vvs__fabs(ny - qy) < REFINE_EPS) {
+            qx = nx;
+            qy = ny;
+            break;
+        }
+        qx = nx;
+        qy = ny;
+    }
+    *x = (vvs_real)ix + qx;
+    *y = (vvs_real)iy + qy;
+    return 1;
+}
+
+/* Rows and columns of the refined corners (ordering r) must be smooth
+ * polylines: no fold, no sharp turn, no jump in spacing. */
+static int smooth_ok(const det *d, int32_t r, int32_t A, int32_t B)
+{
+    int32_t dir, i, j;
+    for (dir = 0; dir < 2; dir++) {
+        int32_t nl = dir ? d->cols : d->rows, len = dir ? d->rows : d->cols;
+        for (i = 0; i < nl; i++)
+            for (j = 0; j + 2 < len; j++) {
+                const cand *a, *b, *c;
+                vvs_real d1x, d1y, d2x, d2y, l1, l2, cr, dt;
+                if (dir) {
+                    a = corner_at(d, r, A, B, j, i);
+                    b = corner_at(d, r, A, B, j + 1, i);
+                    c = corner_at(d, r, A, B, j + 2, i);
+                } else {
+                    a = corner_at(d, r, A, B, i, j);
+                    b = corner_at(d, r, A, B, i, j + 1);
+                    c = corner_at(d, r, A, B, i, j + 2);
+                }
+                d1x = b->sx - a->sx;
+                d1y = b->sy - a->sy;
+                d2x = c->sx - b->sx;
+                d2y = c->sy - b->sy;
+                l1 = vvs__sqrt(d1x * d1x + d1y * d1y);
+                l2 = vvs__sqrt(d2x * d2x + d2y * d2y);
+                if (!(l1 > VVS_R(1.0)) || !(l2 > VVS_R(1.0)))
+                    return 0;
+                cr = d1x * d2y - d1y * d2x;
+                dt = d1x * d2x + d1y * d2y;
+                if (!(dt > VVS_R(0.0)) || vvs__fabs(cr) > SMOOTH_SIN * l1 * l2)
+                    return 0;
+                if (l2 > STEP_RATIO * l1 || l1 > STEP_RATIO * l2)
+                    return 0;
+            }
+    }
+    return 1;
+}
+
+/* Try component comp (size n, lattice bbox given).  On success fills pts. */
+static int try_board(det *d, int32_t comp, int32_t imin, int32_t imax, int32_t jmin, int32_t jmax,
+                     vvs_real square, vvs_point *pts, vvs_chessboard_info *info)
+{
+    int32_t A = jmax - jmin + 1, B = imax - imin + 1, i, j, r, best = -1, nvalid = 0;
+    vvs_real best_u = VVS_R(-2.0), smin = VVS_R(1e30), smax = VVS_R(0.0), con = VVS_R(0.0);
+    if (!((A == d->cols && B == d->rows) || (A == d->rows && B == d->cols)))
+        return 0;
+    for (i = 0; i < d->n; i++)
+        d->lattice[i] = -1;
+    for (i = 0; i < d->nc; i++) {
+        const cand *c = &d->c[i];
+        int32_t cell;
+        if (c->comp != comp)
+            continue;
+        cell = (c->gi - imin) * A + (c->gj - jmin);
+        if (d->lattice[cell] >= 0)
+            return 0;
+        d->lattice[cell] = i;
+    }
+    for (i = 0; i < d->n; i++)
+        if (d->lattice[i] < 0)
+            return 0;
+    for (r = 0; r < 4; r++) {
+        const cand *o, *e;
+        vvs_real ux, uy, l;
+        if ((r & 1) == 0 && !(A == d->cols && B == d->rows))
+            continue;
+        if ((r & 1) == 1 && !(B == d->cols && A == d->rows))
+            continue;
+        if (!colour_ok(d, r, A, B))
+            continue;
+        nvalid++;
+        o = corner_at(d, r, A, B, 0, 0);
+        e = corner_at(d, r, A, B, 0, d->cols - 1);
+        ux = e->x - o->x;
+        uy = e->y - o->y;
+        l = vvs__sqrt(ux * ux + uy * uy);
+        if (!(l > VVS_R(0.0)))
+            continue;
+        if (ux / l > best_u) {
+            best_u = ux / l;
+            best = r;
+        }
+    }
+    if (best < 0)
+        return 0;
+    /* refine every corner */
+    for (i = 0; i < d->rows; i++)
+        for (j = 0; j < d->cols; j++) {
+            cand *c = (cand *)corner_at(d, best, A, B, i, j);
+            vvs_real x = c->x, y = c->y, dmin = VVS_R(1e30);
+            int32_t k, hw;
+            for (k = 0; k < 4; k++)
+                if (c->link[k] >= 0) {
+                    const cand *q = &d->c[c->link[k]];
+                    vvs_real dd = dist2_(c->x, c->y, q->x, q->y);
+                    dmin = vvs__min(dmin, dd);
+                    smax = vvs__max(smax, dd);
+                }
+            dmin = vvs__sqrt(dmin);
+            smin = vvs__min(smin, dmin);
+            con += c->hi - c->lo;
+            if (d->refine_win > 0) {
+                hw = d->refine_win;
+            } else {
+                vvs_real hr = VVS_R(0.45) * dmin;
+                hw = hr > (vvs_real)REFINE_MAX_WIN ? REFINE_MAX_WIN : (int32_t)hr;
+                if (hw < 2)
+                    hw = 2;
+            }
+            if (!refine_corner(d, hw, &x, &y))
+                return 0;
+            if (dist2_(x, y, c->x, c->y) > REFINE_MAX_MOVE * REFINE_MAX_MOVE)
+                return 0;
+            c->sx = x;
+            c->sy = y;
+        }
+    if (!smooth_ok(d, best, A, B))
+        return 0;
+    for (i = 0; i < d->rows; i++)
+        for (j = 0; j < d->cols; j++) {
+            const cand *c = corner_at(d, best, A, B, i, j);
+            vvs_point *p = &pts[i * d->cols + j];
+            p->obj.x = (vvs_real)j * square;
+            p->obj.y = (vvs_real)i * square;
+            p->obj.z = VVS_R(0.0);
+            p->img.x = c->sx;
+            p->img.y = c->sy;
+        }
+    if (info) {
+        info->symmetric = nvalid > 1;
+        info->contrast = con / (vvs_real)d->n;
+        info->min_spacing_px = smin;
+        info->max_spacing_px = vvs__sqrt(smax);
+    }
+    return 1;
+}
+
+vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_target *t,
+                              const vvs_chessboard_opts *opts, vvs_real *work, size_t work_len,
+                              vvs_point *pts, int32_t pts_cap, vvs_chessboard_info *info)
+{
+    det d;
+    vvs_err e;
+    size_t need, o_resp, o_cand, o_queue, o_lat;
+    unsigned char *base;
+    int32_t i, comp;
+
+    if (info)
+        memset(info, 0, sizeof *info);
+    if (!img || !t || !pts)
+        return VVS_ERR_INVALID;
+    e = vvs_image_check(img, img_len);
+    if (e != VVS_OK)
+        return e;
+    e = vvs_target_check(t);
+    if (e != VVS_OK)
+        return e;
+    if (t->type != VVS_TARGET_CHESSBOARD || t->rows < 3 || t->cols < 3)
+        return VVS_ERR_INVALID;
+    memset(&d, 0, sizeof d);
+    d.min_contrast = 20;
+    if (opts) {
+        if (opts->min_contrast != 0) {
+            if (opts->min_contrast < 4 || opts->min_contrast > 255)
+                return VVS_ERR_INVALID;
+            d.min_contrast = opts->min_contrast;
+        }
+        if (opts->refine_win != 0) {
+            if (opts->refine_win < 2 || opts->refine_win > REFINE_MAX_WIN)
+                return VVS_ERR_INVALID;
+            d.refine_win = opts->refine_win;
+        }
+    }
+    d.rows = t->rows;
+    d.cols = t->cols;
+    d.n = t->rows * t->cols;
+    if (pts_cap < d.n)
+        return VVS_ERR_CAPACITY;
+    d.cap = (int32_t)VVS_CHESSBOARD_MAX_CAND(t->rows, t->cols);
+    o_resp = 0;
+    o_cand = o_resp + align_up(VVS__CB_RESP_ROWS * (size_t)img->width * sizeof(int32_t));
+    o_queue = o_cand + align_up((size_t)d.cap * sizeof(cand));
+    o_lat = o_queue + align_up((size_t)d.cap * sizeof(int32_t));
+    need = o_lat + align_up((size_t)d.n * sizeof(int32_t));
+    if (!work || work_len > SIZE_MAX / sizeof(vvs_real) || work_len * sizeof(vvs_real) < need)
+        return VVS_ERR_CAPACITY;
+    dm_view_init(&d.v, img);
+    if (d.v.w < 2 * BORDER + 4 || d.v.h < 2 * BORDER + 4)
+        return VVS_ERR_NOT_FOUND;
+    base = (unsigned char *)work;
+    d.resp = (int32_t *)(void *)(base + o_resp);
+    d.c = (cand *)(void *)(base + o_cand);
+    d.queue = (int32_t *)(void *)(base + o_queue);
+    d.lattice = (int32_t *)(void *)(base + o_lat);
+
+    scan(&d);
+    dedupe(&d);
+    if (info)
+        info->candidates = d.nc;
+    if (d.nc < d.n)
+        return VVS_ERR_NOT_FOUND;
+    link_all(&d);
+    for (i = 0; i < d.nc; i++)
+        d.c[i].comp = -1;
+    for (i = 0, comp = 0; i < d.nc; i++) {
+        int32_t imin, imax, jmin, jmax, sz, k, nl = 0;
+        if (d.c[i].comp >= 0)
+            continue;
+        for (k = 0; k < 4; k++)
+            nl += d.c[i].link[k] >= 0;
+        if (nl == 0)
+            continue;
+        sz = walk(&d, i, comp, &imin, &imax, &jmin, &jmax);
+        if (info && sz > info->largest)
+            info->largest = sz;
+        if (sz == d.n && try_board(&d, comp, imin, imax, jmin, jmax, t->spacing, pts, info))
+            return VVS_OK;
+        comp++;
+    }
+    return VVS_ERR_NOT_FOUND;
+}

@@ -1,0 +1,94 @@
+/* detect_internal.h - private: helpers shared by the renderer and the
+ * target detectors (math of vvs_real beyond vmath.h, pixel access). */
+#ifndef VVS_DETECT_INTERNAL_H
+#define VVS_DETECT_INTERNAL_H
+
+#include <math.h>
+#include <stddef.h>
+#include "vvs/types.h"
+#include "vvs/image.h"
+#include "vmath.h"
+
+#ifdef VVS_USE_FLOAT
+static inline vvs_real dm_floor(vvs_real x) { return floorf(x); }
+static inline vvs_real dm_ceil(vvs_real x) { return ceilf(x); }
+static inline vvs_real dm_exp(vvs_real x) { return expf(x); }
+static inline vvs_real dm_log(vvs_real x) { return logf(x); }
+#else
+static inline vvs_real dm_floor(vvs_real x) { return floor(x); }
+static inline vvs_real dm_ceil(vvs_real x) { return ceil(x); }
+static inline vvs_real dm_exp(vvs_real x) { return exp(x); }
+static inline vvs_real dm_log(vvs_real x) { return log(x); }
+#endif
+
+#define DM_PI VVS_R(3.14159265358979323846)
+#define DM_TWO_PI VVS_R(6.28318530717958647692)
+
+/* Angle wrapped into (-pi, pi]. */
+static inline vvs_real dm_wrap(vvs_real a)
+{
+    while (a > DM_PI)
+        a -= DM_TWO_PI;
+    while (a <= -DM_PI)
+        a += DM_TWO_PI;
+    return a;
+}
+
+static inline int32_t dm_clampi(int32_t v, int32_t lo, int32_t hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* A validated frame in a form that is cheap to index: pixel (x, y) at
+ * p[y * rs + x * ps].  Offsets are ptrdiff_t so huge strides cannot wrap. */
+typedef struct dm_view {
+    const uint8_t *p;
+    ptrdiff_t rs, ps;
+    int32_t w, h;
+} dm_view;
+
+static inline void dm_view_init(dm_view *v, const vvs_image *img)
+{
+    v->p = img->data;
+    v->rs = (ptrdiff_t)img->stride;
+    v->ps = (ptrdiff_t)(img->pixel_stride == 0 ? 1 : img->pixel_stride);
+    v->w = img->width;
+    v->h = img->height;
+}
+
+static inline int32_t dm_px(const dm_view *v, int32_t x, int32_t y)
+{
+    return (int32_t)v->p[(ptrdiff_t)y * v->rs + (ptrdiff_t)x * v->ps];
+}
+
+/* Bilinear sample at (x, y) pixels, clamped into the frame; needs w, h >= 2. */
+static inline vvs_real dm_bilinear(const dm_view *v, vvs_real x, vvs_real y)
+{
+    vvs_real fx, fy, ax, ay, a, b, c, d, top, bot;
+    int32_t ix, iy;
+    const uint8_t *q;
+    if (!(x >= VVS_R(0.0)))
+        x = VVS_R(0.0);
+    if (!(y >= VVS_R(0.0)))
+        y = VVS_R(0.0);
+    fx = dm_floor(x);
+    fy = dm_floor(y);
+    ix = fx < (vvs_real)(v->w - 2) ? (int32_t)fx : v->w - 2;
+    iy = fy < (vvs_real)(v->h - 2) ? (int32_t)fy : v->h - 2;
+    ax = x - (vvs_real)ix;
+    ay = y - (vvs_real)iy;
+    if (ax > VVS_R(1.0))
+        ax = VVS_R(1.0);
+    if (ay > VVS_R(1.0))
+        ay = VVS_R(1.0);
+    q = v->p + (ptrdiff_t)iy * v->rs + (ptrdiff_t)ix * v->ps;
+    a = (vvs_real)q[0];
+    b = (vvs_real)q[v->ps];
+    c = (vvs_real)q[v->rs];
+    d = (vvs_real)q[v->rs + v->ps];
+    top = a + ax * (b - a);
+    bot = c + ax * (d - c);
+    return top + ay * (bot - top);
+}
+
+#endif /* VVS_DETECT_INTERNAL_H */
