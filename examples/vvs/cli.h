@@ -1,0 +1,114 @@
+/* cli.h - shared pieces of the vvs command-line tool.
+ *
+ * Exit status of every subcommand: 0 success, 1 the solver failed (no
+ * convergence, degenerate data...: the report is still printed), 2 bad
+ * arguments or an unreadable / malformed input file (message on stderr,
+ * nothing on stdout, nothing written).
+ */
+#ifndef VVS_CLI_H
+#define VVS_CLI_H
+
+#include <stdio.h>
+#include "vvs.h"
+#include "diag.h"
+#include "json.h"
+#include "pts.h"
+
+#define CLI_STR_(x) #x
+#define CLI_STR(x) CLI_STR_(x) /* a macro's value as a string literal */
+
+#define CLI_OK 0
+#define CLI_SOLVE_FAILED 1
+#define CLI_USAGE 2
+
+/* Subcommands: argv[0] is the subcommand name. */
+int cmd_calibrate(int argc, char **argv);
+int cmd_pose(int argc, char **argv);
+int cmd_demo(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
+
+/* --- arguments ---------------------------------------------------------- */
+
+/* "vvs CMD: message" on stderr (printf format). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((format(printf, 2, 3)))
+#endif
+void cli_error(const char *cmd, const char *fmt, ...);
+
+/* Print a reader's diagnostic as "vvs CMD: path:line: message". */
+void cli_diag(const char *cmd, const char *path, const diag *d);
+
+/* If argv[*i] is the option `name` ("--x VALUE" or "--x=VALUE"), set *val,
+ * advance *i past it and return 1; a missing value prints an error and
+ * returns -1.  0 when argv[*i] is another argument. */
+int cli_opt(int argc, char **argv, int *i, const char *cmd, const char *name, const char **val);
+
+/* Comma-separated finite numbers: exactly n of them.  0 on success. */
+int cli_parse_reals(const char *s, vvs_real *out, int n);
+/* An integer in [lo, hi]. 0 on success. */
+int cli_parse_long(const char *s, long lo, long hi, long *out);
+
+/* --model SPEC: perspective | radial | weng | brown[:k1|k1k2|k1k2p1p2|full].
+ * Sets *model and *fix (brown subsets fix the absent coefficients).
+ * 0 on success; -1 with a message printed. */
+int cli_parse_model(const char *cmd, const char *spec, vvs_model *model, uint32_t *fix);
+#define CLI_DEFAULT_MODEL "brown:k1k2p1p2"
+
+/* --fix px,u0,... with names from vvs_param_name (case-insensitive);
+ * ORs the bits into *fix.  0 on success; -1 with a message listing the
+ * model's names. */
+int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t *fix);
+
+/* Read a .pts file into the tool's static set (storage sized to the file).
+ * 0 on success; -1 with "path:line: message" printed. */
+int cli_load_points(const char *cmd, const char *path, pts_set **out);
+
+/* --- naming ------------------------------------------------------------- */
+
+const char *cli_status_name(vvs_err e);   /* "ok", "no_convergence", ... */
+const char *cli_term_name(vvs_term t);    /* "converged", "max_iter", ... */
+
+/* --- output ------------------------------------------------------------- */
+
+/* What one view ended with, for printing. */
+typedef struct cli_view_result {
+    const char *name;
+    vvs_err status;       /* pose: this view's solve; calibrate: the global one */
+    vvs_real pose[6];     /* [tx ty tz rx ry rz], metres, radians */
+    vvs_err_stats err;    /* reprojection error of this view */
+    vvs_real stddev_pose[6];
+    int32_t has_pose;     /* 0: the solve failed before a pose existed */
+    /* pose only */
+    const char *method;   /* "guess" or "estimate"; NULL for calibrate */
+    int32_t iterations;
+    vvs_term termination;
+    vvs_real ambiguity;   /* planar no-guess: RMS(best)/RMS(second); < 0: none */
+} cli_view_result;
+
+/* Everything a run reports. */
+typedef struct cli_result {
+    const char *command;  /* "calibrate" or "pose" */
+    vvs_err status;
+    const char *error;    /* message when status != VVS_OK */
+    vvs_camera cam;       /* final (or given) camera */
+    uint32_t fix;         /* fixed intrinsics (calibrate) */
+    int32_t estimated;    /* nonzero: intrinsics estimated, stddev meaningful */
+    int32_t n_points;
+    int32_t iterations;
+    vvs_term termination;
+    vvs_err_stats err;
+    vvs_real sigma_px;
+    vvs_real cond;
+    vvs_real initial_mean_px;
+    vvs_real stddev_p[VVS_CAM_MAX_PARAMS];
+    const char *camera_source; /* pose: camera file or "--intrinsics" */
+    const char *output;        /* calibrate: camera file written, or NULL */
+    int32_t nviews;
+    const cli_view_result *views;
+} cli_result;
+
+void cli_print_human(FILE *f, const cli_result *r);
+/* Exactly one JSON object (schema in examples/vvs/README-cli.md). */
+int cli_print_json(FILE *f, const cli_result *r);
+
+#endif /* VVS_CLI_H */

@@ -1,0 +1,238 @@
+/* cli_util.c - argument parsing, model specs, loading points, names. */
+#include "cli.h"
+
+#include <ctype.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "numparse.h"
+#include "textfile.h"
+
+void cli_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "vvs %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+void cli_diag(const char *cmd, const char *path, const diag *d)
+{
+    if (d->line > 0)
+        fprintf(stderr, "vvs %s: %s:%d: %s\n", cmd, path, (int)d->line, d->msg);
+    else
+        fprintf(stderr, "vvs %s: %s: %s\n", cmd, path, d->msg);
+}
+
+int cli_opt(int argc, char **argv, int *i, const char *cmd, const char *name, const char **val)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    if (strncmp(a, name, n) != 0)
+        return 0;
+    if (a[n] == '=') {
+        *val = a + n + 1;
+        return 1;
+    }
+    if (a[n] != '\0')
+        return 0;
+    if (*i + 1 >= argc) {
+        cli_error(cmd, "%s needs a value", name);
+        return -1;
+    }
+    *i += 1;
+    *val = argv[*i];
+    return 1;
+}
+
+int cli_parse_reals(const char *s, vvs_real *out, int n)
+{
+    int k = 0;
+    const char *p = s;
+    for (;;) {
+        const char *c = strchr(p, ',');
+        size_t len = c ? (size_t)(c - p) : strlen(p);
+        if (k >= n || num_parse_real(p, len, &out[k]) != NUM_OK)
+            return -1;
+        k++;
+        if (!c)
+            break;
+        p = c + 1;
+    }
+    return k == n ? 0 : -1;
+}
+
+int cli_parse_long(const char *s, long lo, long hi, long *out)
+{
+    return num_parse_int(s, strlen(s), lo, hi, out) == NUM_OK ? 0 : -1;
+}
+
+static uint32_t bit(int i)
+{
+    return (uint32_t)1 << i;
+}
+
+int cli_parse_model(const char *cmd, const char *spec, vvs_model *model, uint32_t *fix)
+{
+    static const struct {
+        const char *name;
+        uint32_t fix;
+    } brown_sets[] = {
+        /* the coefficients a subset leaves out are held at zero */
+        {"k1", (1u << VVS_P_K2) | (1u << VVS_P_P1) | (1u << VVS_P_P2) | (1u << VVS_P_K3)},
+        {"k1k2", (1u << VVS_P_P1) | (1u << VVS_P_P2) | (1u << VVS_P_K3)},
+        {"k1k2p1p2", 1u << VVS_P_K3},
+        {"full", 0},
+    };
+    const char *colon = strchr(spec, ':');
+    size_t base = colon ? (size_t)(colon - spec) : strlen(spec);
+    int m;
+    for (m = 0; m < VVS_MODEL_COUNT; m++) {
+        const char *nm = vvs_model_name((vvs_model)m);
+        if (strlen(nm) == base && strncmp(spec, nm, base) == 0)
+            break;
+    }
+    if (m == VVS_MODEL_COUNT) {
+        cli_error(cmd, "unknown model '%s' (perspective, radial, weng, "
+                       "brown[:k1|k1k2|k1k2p1p2|full])", spec);
+        return -1;
+    }
+    *model = (vvs_model)m;
+    *fix = 0;
+    if (*model == VVS_MODEL_BROWN) {
+        size_t k;
+        const char *sub = colon ? colon + 1 : "k1k2p1p2";
+        for (k = 0; k < sizeof brown_sets / sizeof brown_sets[0]; k++) {
+            if (strcmp(sub, brown_sets[k].name) == 0) {
+                *fix = brown_sets[k].fix;
+                return 0;
+            }
+        }
+        cli_error(cmd, "unknown brown subset '%s' (k1, k1k2, k1k2p1p2 or full)", sub);
+        return -1;
+    }
+    if (colon) {
+        cli_error(cmd, "model %s takes no ':' subset", vvs_model_name(*model));
+        return -1;
+    }
+    return 0;
+}
+
+static int ieq(const char *a, size_t alen, const char *b)
+{
+    size_t i;
+    if (strlen(b) != alen)
+        return 0;
+    for (i = 0; i < alen; i++)
+        if (tolower((unsigned char)a[i]) != tolower((unsigned char)b[i]))
+            return 0;
+    return 1;
+}
+
+int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t *fix)
+{
+    const char *p = names;
+    int32_t np = vvs_model_nparams(model);
+    for (;;) {
+        const char *c = strchr(p, ',');
+        size_t len = c ? (size_t)(c - p) : strlen(p);
+        int32_t i;
+        for (i = 0; i < np; i++)
+            if (ieq(p, len, vvs_param_name(model, i)))
+                break;
+        if (i == np) {
+            char list[128] = "";
+            size_t used = 0;
+            int32_t k;
+            for (k = 0; k < np; k++) {
+                int w = snprintf(list + used, sizeof list - used, "%s%s", k ? " " : "",
+                                 vvs_param_name(model, k));
+                if (w < 0 || (size_t)w >= sizeof list - used)
+                    break;
+                used += (size_t)w;
+            }
+            cli_error(cmd, "--fix: '%.*s' is not a parameter of model %s (%s)", (int)len, p,
+                      vvs_model_name(model), list);
+            return -1;
+        }
+        *fix |= bit(i);
+        if (!c)
+            break;
+        p = c + 1;
+    }
+    return 0;
+}
+
+/* The view table is large (VVS_MAX_VIEWS entries): static, one per run. */
+static pts_set g_points;
+
+int cli_load_points(const char *cmd, const char *path, pts_set **out)
+{
+    char *text = NULL;
+    size_t len = 0, cap;
+    vvs_point *storage;
+    diag d;
+    vvs_err rc = textfile_read(path, &text, &len, &d);
+    if (rc != VVS_OK) {
+        cli_diag(cmd, path, &d);
+        return -1;
+    }
+    /* A point line has at least 9 characters and a newline, so this
+     * storage cannot overflow; the reader still checks. */
+    cap = len / 10 + 1;
+    if (cap > (size_t)VVS_MAX_VIEWS * (size_t)VVS_MAX_POINTS)
+        cap = (size_t)VVS_MAX_VIEWS * (size_t)VVS_MAX_POINTS;
+    if (cap > (size_t)INT32_MAX / sizeof(vvs_point))
+        cap = (size_t)INT32_MAX / sizeof(vvs_point);
+    storage = malloc(cap * sizeof *storage);
+    if (!storage) {
+        free(text);
+        cli_error(cmd, "%s: out of memory", path);
+        return -1;
+    }
+    pts_init(&g_points, storage, (int32_t)cap);
+    rc = pts_parse(&g_points, text, len, &d);
+    free(text);
+    if (rc != VVS_OK) {
+        cli_diag(cmd, path, &d);
+        free(storage);
+        pts_init(&g_points, NULL, 0);
+        return -1;
+    }
+    *out = &g_points;
+    return 0;
+}
+
+const char *cli_status_name(vvs_err e)
+{
+    switch (e) {
+    case VVS_OK: return "ok";
+    case VVS_ERR_INVALID: return "invalid";
+    case VVS_ERR_NONFINITE: return "nonfinite";
+    case VVS_ERR_TOO_FEW_POINTS: return "too_few_points";
+    case VVS_ERR_DEGENERATE: return "degenerate";
+    case VVS_ERR_BEHIND_CAMERA: return "behind_camera";
+    case VVS_ERR_CAPACITY: return "capacity";
+    case VVS_ERR_NO_CONVERGENCE: return "no_convergence";
+    case VVS_ERR_DIVERGED: return "diverged";
+    case VVS_ERR_SINGULAR: return "singular";
+    case VVS_ERR_IO: return "io";
+    case VVS_ERR_UNSUPPORTED: return "unsupported";
+    case VVS_ERR_PARSE: return "parse";
+    default: return "error";
+    }
+}
+
+const char *cli_term_name(vvs_term t)
+{
+    switch (t) {
+    case VVS_TERM_CONVERGED: return "converged";
+    case VVS_TERM_MAX_ITER: return "max_iter";
+    case VVS_TERM_DIVERGED: return "diverged";
+    case VVS_TERM_SINGULAR: return "singular";
+    default: return "none";
+    }
+}

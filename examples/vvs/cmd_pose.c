@@ -1,0 +1,222 @@
+/* cmd_pose.c - `vvs pose`: the pose of each view under known intrinsics.
+ *
+ * A view with a guess line is refined from it (vvs_pose_solve); one without
+ * is solved from scratch (vvs_pose_estimate: linear initialisation, VVS from
+ * each candidate, the best kept), which for a planar target also reports how
+ * well the two minima of the planar ambiguity are told apart.
+ */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "camfile.h"
+
+static const char usage[] =
+    "usage: vvs pose --points FILE (--camera FILE | --intrinsics px,py,u0,v0) [options]\n"
+    "\n"
+    "Estimate the pose of every view of a .pts file under known intrinsics.\n"
+    "\n"
+    "  --points FILE        correspondences (.pts; '-' reads stdin)\n"
+    "  --camera FILE        camera file (OpenCV YAML: ours, cv2.FileStorage's, OpenCV's\n"
+    "                       calibration samples', ROS camera_info)\n"
+    "  --intrinsics P       px,py,u0,v0 (pixels) of a distortion-free camera\n"
+    "  --max-iter N         iteration budget per view (default " CLI_STR(VVS_DEFAULT_MAX_ITER) ")\n"
+    "  --json               print one JSON object instead of the report\n"
+    "\n"
+    "A view with a 'guess' line starts from it; a view without one is solved from\n"
+    "scratch, and for a planar target the report gives the planar ambiguity\n"
+    "RMS(best)/RMS(second) (near 1: the two mirror poses fit about equally).\n"
+    "\n"
+    "Exit status: 0 every view solved, 1 a view failed (report still printed),\n"
+    "2 bad arguments or input (message on stderr).\n";
+
+int cmd_pose(int argc, char **argv)
+{
+    const char *cmd = "pose";
+    const char *points = NULL, *camera = NULL, *intr = NULL, *max_iter_s = NULL;
+    int json = 0, i, rc_exit = CLI_OK;
+    pts_set *ps = NULL;
+    vvs_camera cam;
+    vvs_solve_opts opts;
+    cli_view_result *vres = NULL;
+    cli_result res;
+    vvs_err first_err = VVS_OK;
+    double sum_sq = 0.0, sum_abs = 0.0, max_px = 0.0, cond = 0.0;
+    long iters = 0;
+    vvs_term term = VVS_TERM_CONVERGED;
+    char errbuf[256] = "";
+
+    for (i = 1; i < argc; i++) {
+        const char *v;
+        int r;
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            fputs(usage, stdout);
+            return CLI_OK;
+        }
+        if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+            continue;
+        }
+#define OPT(name, var)                                                                             \
+    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
+        if (r < 0)                                                                                 \
+            return CLI_USAGE;                                                                      \
+        var = v;                                                                                   \
+        continue;                                                                                  \
+    }
+        OPT("--points", points)
+        OPT("--camera", camera)
+        OPT("--intrinsics", intr)
+        OPT("--max-iter", max_iter_s)
+#undef OPT
+        cli_error(cmd, "unknown argument '%s' (see vvs pose --help)", argv[i]);
+        return CLI_USAGE;
+    }
+    if (!points) {
+        cli_error(cmd, "--points FILE is required (see vvs pose --help)");
+        return CLI_USAGE;
+    }
+    if (!camera == !intr) {
+        cli_error(cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
+        return CLI_USAGE;
+    }
+    memset(&opts, 0, sizeof opts);
+    if (max_iter_s) {
+        long n;
+        if (cli_parse_long(max_iter_s, 1, 1000000, &n) != 0) {
+            cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", max_iter_s);
+            return CLI_USAGE;
+        }
+        opts.max_iter = (int32_t)n;
+    }
+    if (camera) {
+        diag d;
+        if (camfile_read(camera, &cam, NULL, &d) != VVS_OK) {
+            cli_diag(cmd, camera, &d);
+            return CLI_USAGE;
+        }
+    } else {
+        vvs_real k[4];
+        if (cli_parse_reals(intr, k, 4) != 0 ||
+            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
+                      intr);
+            return CLI_USAGE;
+        }
+    }
+    if (cli_load_points(cmd, points, &ps) != 0)
+        return CLI_USAGE;
+    if (cam.width > 0 && (cam.width != ps->width || cam.height != ps->height)) {
+        /* Intrinsics are tied to the image size they were calibrated at. */
+        cli_error(cmd, "%s is for %dx%d images but %s has image %d %d", camera, (int)cam.width,
+                  (int)cam.height, points, (int)ps->width, (int)ps->height);
+        return CLI_USAGE;
+    }
+    if (cam.width == 0) {
+        cam.width = ps->width;
+        cam.height = ps->height;
+    }
+    vres = calloc((size_t)ps->nviews, sizeof *vres);
+    if (!vres) {
+        cli_error(cmd, "out of memory");
+        return CLI_USAGE;
+    }
+
+    for (i = 0; i < ps->nviews; i++) {
+        const pts_view *pv = &ps->views[i];
+        const vvs_point *pts = ps->pts + pv->first;
+        cli_view_result *v = &vres[i];
+        vvs_report rep;
+        vvs_pose pose;
+        vvs_err rc;
+        memset(&rep, 0, sizeof rep);
+        v->name = pv->name;
+        v->ambiguity = VVS_R(-1.0);
+        if (pv->has_guess) {
+            v->method = "guess";
+            vvs_pose_from_vec(pv->guess, &pose);
+            rc = vvs_pose_solve(&cam, pts, pv->n, &opts, &pose, &rep);
+        } else {
+            vvs_real amb = VVS_R(0.0);
+            vvs_pose tmp;
+            int32_t planar = 0;
+            v->method = "estimate";
+            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &rep, &amb);
+            /* The ambiguity is reported for planar targets only (0: both
+             * starts reached the same minimum); ask the initialiser which. */
+            if (rc == VVS_OK && vvs_pose_init(&cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&
+                planar)
+                v->ambiguity = amb;
+        }
+        v->status = rc;
+        v->iterations = rep.iterations;
+        v->termination = rep.termination;
+        v->err = rep.err;
+        v->err.n = pv->n;
+        iters += rep.iterations;
+        if (rc == VVS_OK && vvs_pose_to_vec(&pose, v->pose) == VVS_OK) {
+            v->has_pose = 1;
+            memcpy(v->stddev_pose, rep.stddev_pose, sizeof v->stddev_pose);
+            sum_sq += (double)rep.err.rms_px * (double)rep.err.rms_px * (double)pv->n;
+            sum_abs += (double)rep.err.mean_px * (double)pv->n;
+            if ((double)rep.err.max_px > max_px)
+                max_px = (double)rep.err.max_px;
+            if ((double)rep.cond > cond)
+                cond = (double)rep.cond;
+        } else {
+            if (first_err == VVS_OK) {
+                first_err = rc != VVS_OK ? rc : VVS_ERR_INVALID;
+                snprintf(errbuf, sizeof errbuf, "view '%s' (%s:%d): %s", pv->name, points,
+                         (int)pv->line, vvs_strerror(first_err));
+            }
+            term = rep.termination != VVS_TERM_CONVERGED ? rep.termination : term;
+        }
+    }
+
+    memset(&res, 0, sizeof res);
+    res.command = cmd;
+    res.status = first_err;
+    res.error = errbuf[0] ? errbuf : NULL;
+    res.cam = cam;
+    res.estimated = 0;
+    res.n_points = ps->npts;
+    res.iterations = (int32_t)(iters > INT32_MAX ? INT32_MAX : iters);
+    res.termination = first_err == VVS_OK ? VVS_TERM_CONVERGED : term;
+    res.cond = (vvs_real)cond;
+    res.camera_source = camera ? camera : "--intrinsics";
+    res.nviews = ps->nviews;
+    res.views = vres;
+    {
+        /* Statistics over the points of the views that solved. */
+        long n = 0, dof;
+        for (i = 0; i < ps->nviews; i++)
+            if (vres[i].has_pose)
+                n += vres[i].err.n;
+        dof = 2 * n - 6 * (long)ps->nviews;
+        res.err.n = (int32_t)n;
+        if (n > 0) {
+            double mean = sum_abs / (double)n, ms = sum_sq / (double)n;
+            res.err.mean_px = (vvs_real)mean;
+            res.err.rms_px = (vvs_real)sqrt(ms);
+            res.err.std_px = (vvs_real)sqrt(ms > mean * mean ? ms - mean * mean : 0.0);
+            res.err.max_px = (vvs_real)max_px;
+            res.sigma_px = dof > 0 ? (vvs_real)sqrt(sum_sq / (double)dof) : VVS_R(0.0);
+        }
+    }
+    if (first_err != VVS_OK) {
+        cli_error(cmd, "%s", errbuf);
+        rc_exit = CLI_SOLVE_FAILED;
+    }
+    if (json) {
+        if (cli_print_json(stdout, &res) != 0) {
+            cli_error(cmd, "writing the JSON output failed");
+            rc_exit = CLI_USAGE;
+        }
+    } else {
+        cli_print_human(stdout, &res);
+    }
+    free(vres);
+    return rc_exit;
+}

@@ -1,0 +1,224 @@
+/* output.c - the tool's two output forms: a human report and one JSON object. */
+#include "cli.h"
+
+#include <math.h>
+#include <string.h>
+
+static int is_fixed(const cli_result *r, int32_t i)
+{
+    return (r->fix >> i) & 1u;
+}
+
+/* --- human ------------------------------------------------------------- */
+
+void cli_print_human(FILE *f, const cli_result *r)
+{
+    int32_t i, np = vvs_model_nparams(r->cam.model);
+    int any_fixed = 0;
+
+    fprintf(f, "%s: %s, %d view%s, %d points, model %s", r->command,
+            r->status == VVS_OK ? "ok" : "FAILED", (int)r->nviews, r->nviews == 1 ? "" : "s",
+            (int)r->n_points, vvs_model_name(r->cam.model));
+    if (r->cam.width > 0)
+        fprintf(f, ", image %dx%d", (int)r->cam.width, (int)r->cam.height);
+    fputc('\n', f);
+    if (r->status != VVS_OK)
+        fprintf(f, "error: %s\n", r->error ? r->error : vvs_strerror(r->status));
+    if (r->camera_source)
+        fprintf(f, "camera: %s\n", r->camera_source);
+    fprintf(f, "solver: %s after %d iteration%s, condition %.3g\n", cli_term_name(r->termination),
+            (int)r->iterations, r->iterations == 1 ? "" : "s", (double)r->cond);
+    fprintf(f, "reprojection error: rms %.4f px, mean %.4f, std %.4f, max %.4f; sigma %.4f px",
+            (double)r->err.rms_px, (double)r->err.mean_px, (double)r->err.std_px,
+            (double)r->err.max_px, (double)r->sigma_px);
+    if (r->estimated)
+        fprintf(f, " (initial mean %.3f px)", (double)r->initial_mean_px);
+    fputc('\n', f);
+
+    fprintf(f, "\n%-10s %22s %14s\n", "parameter", "value", r->estimated ? "std dev" : "");
+    for (i = 0; i < np; i++) {
+        fprintf(f, "  %-8s %22.10g", vvs_param_name(r->cam.model, i), (double)r->cam.p[i]);
+        if (r->estimated && is_fixed(r, i)) {
+            fprintf(f, " %14s", "fixed");
+            any_fixed = 1;
+        } else if (r->estimated) {
+            fprintf(f, " %14.3g", (double)r->stddev_p[i]);
+        }
+        fputc('\n', f);
+    }
+    if (any_fixed)
+        fprintf(f, "  (fixed parameters keep their initial value)\n");
+
+    fprintf(f, "\n%-16s %8s %8s  %-40s  %s\n", "view", "rms px", "max px",
+            "t [m]", "r [rad] (theta-u)");
+    for (i = 0; i < r->nviews; i++) {
+        const cli_view_result *v = &r->views[i];
+        fprintf(f, "  %-14s", v->name);
+        if (!v->has_pose) {
+            fprintf(f, " failed: %s\n", vvs_strerror(v->status));
+            continue;
+        }
+        fprintf(f, " %8.4f %8.4f  % .6f % .6f % .6f   % .6f % .6f % .6f\n", (double)v->err.rms_px,
+                (double)v->err.max_px, (double)v->pose[0], (double)v->pose[1], (double)v->pose[2],
+                (double)v->pose[3], (double)v->pose[4], (double)v->pose[5]);
+        fprintf(f, "  %-14s %17s  +-% .6f % .6f % .6f +-% .6f % .6f % .6f\n", "", "std dev",
+                (double)v->stddev_pose[0], (double)v->stddev_pose[1], (double)v->stddev_pose[2],
+                (double)v->stddev_pose[3], (double)v->stddev_pose[4], (double)v->stddev_pose[5]);
+        if (v->method) {
+            fprintf(f, "  %-14s %s, %s after %d iterations", "", v->method,
+                    v->status == VVS_OK ? cli_term_name(v->termination) : vvs_strerror(v->status),
+                    (int)v->iterations);
+            if (v->ambiguity > VVS_R(0.0))
+                fprintf(f, ", planar ambiguity %.3f%s", (double)v->ambiguity,
+                        v->ambiguity > VVS_R(0.7) ? " (WARNING: two poses fit about equally)" : "");
+            else if (v->ambiguity == VVS_R(0.0))
+                fprintf(f, ", planar, one minimum (ambiguity 0)");
+            fputc('\n', f);
+        }
+    }
+    if (r->output)
+        fprintf(f, "\nwrote %s\n", r->output);
+}
+
+/* --- JSON -------------------------------------------------------------- */
+
+static void num_arr(json_writer *w, const vvs_real *v, int n)
+{
+    int i;
+    json_arr_begin_flat(w);
+    for (i = 0; i < n; i++)
+        json_num(w, (double)v[i]);
+    json_arr_end(w);
+}
+
+static void stats_keys(json_writer *w, const vvs_err_stats *s)
+{
+    json_key(w, "rms_px");
+    json_num(w, (double)s->rms_px);
+    json_key(w, "mean_px");
+    json_num(w, (double)s->mean_px);
+    json_key(w, "max_px");
+    json_num(w, (double)s->max_px);
+    json_key(w, "std_px");
+    json_num(w, (double)s->std_px);
+}
+
+int cli_print_json(FILE *f, const cli_result *r)
+{
+    json_writer w;
+    int32_t i, np = vvs_model_nparams(r->cam.model);
+
+    json_init(&w, f, 1);
+    json_obj_begin(&w);
+    json_key(&w, "command");
+    json_str(&w, r->command);
+    json_key(&w, "status");
+    json_str(&w, cli_status_name(r->status));
+    if (r->status != VVS_OK) {
+        json_key(&w, "error");
+        json_str(&w, r->error ? r->error : vvs_strerror(r->status));
+    }
+    json_key(&w, "model");
+    json_str(&w, vvs_model_name(r->cam.model));
+    json_key(&w, "image_size");
+    if (r->cam.width > 0) {
+        json_arr_begin_flat(&w);
+        json_int(&w, (long)r->cam.width);
+        json_int(&w, (long)r->cam.height);
+        json_arr_end(&w);
+    } else {
+        json_null(&w);
+    }
+    json_key(&w, "intrinsics");
+    json_obj_begin(&w);
+    for (i = 0; i < 4; i++) {
+        json_key(&w, vvs_param_name(r->cam.model, i));
+        json_num(&w, (double)r->cam.p[i]);
+    }
+    json_obj_end(&w);
+    json_key(&w, "distortion");
+    json_obj_begin(&w);
+    for (i = 4; i < np; i++) {
+        json_key(&w, vvs_param_name(r->cam.model, i));
+        json_num(&w, (double)r->cam.p[i]);
+    }
+    json_obj_end(&w);
+    json_key(&w, "stddev");
+    json_obj_begin(&w);
+    if (r->estimated) {
+        for (i = 0; i < np; i++) {
+            json_key(&w, vvs_param_name(r->cam.model, i));
+            json_num(&w, (double)r->stddev_p[i]);
+        }
+    }
+    json_obj_end(&w);
+    json_key(&w, "fixed");
+    json_arr_begin_flat(&w);
+    for (i = 0; r->estimated && i < np; i++)
+        if (is_fixed(r, i))
+            json_str(&w, vvs_param_name(r->cam.model, i));
+    json_arr_end(&w);
+    json_key(&w, "n_points");
+    json_int(&w, (long)r->n_points);
+    stats_keys(&w, &r->err);
+    json_key(&w, "sigma_px");
+    json_num(&w, (double)r->sigma_px);
+    if (r->estimated) {
+        json_key(&w, "initial_mean_px");
+        json_num(&w, (double)r->initial_mean_px);
+    }
+    json_key(&w, "iterations");
+    json_int(&w, (long)r->iterations);
+    json_key(&w, "termination");
+    json_str(&w, cli_term_name(r->termination));
+    json_key(&w, "cond");
+    json_num(&w, (double)r->cond);
+    if (r->camera_source) {
+        json_key(&w, "camera_source");
+        json_str(&w, r->camera_source);
+    }
+    json_key(&w, "output");
+    json_str(&w, r->output);
+    json_key(&w, "views");
+    json_arr_begin(&w);
+    for (i = 0; i < r->nviews; i++) {
+        const cli_view_result *v = &r->views[i];
+        json_obj_begin(&w);
+        json_key(&w, "name");
+        json_str(&w, v->name);
+        if (v->method) {
+            json_key(&w, "status");
+            json_str(&w, cli_status_name(v->status));
+            json_key(&w, "method");
+            json_str(&w, v->method);
+            json_key(&w, "iterations");
+            json_int(&w, (long)v->iterations);
+            json_key(&w, "termination");
+            json_str(&w, cli_term_name(v->termination));
+            if (v->ambiguity >= VVS_R(0.0)) {
+                json_key(&w, "ambiguity");
+                json_num(&w, (double)v->ambiguity);
+            }
+        }
+        json_key(&w, "n_points");
+        json_int(&w, (long)v->err.n);
+        json_key(&w, "pose");
+        if (v->has_pose)
+            num_arr(&w, v->pose, 6);
+        else
+            json_null(&w);
+        json_key(&w, "rms_px");
+        json_num(&w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
+        json_key(&w, "max_px");
+        json_num(&w, v->has_pose ? (double)v->err.max_px : (double)NAN);
+        json_key(&w, "stddev_pose");
+        if (v->has_pose)
+            num_arr(&w, v->stddev_pose, 6);
+        else
+            json_null(&w);
+        json_obj_end(&w);
+    }
+    json_arr_end(&w);
+    json_obj_end(&w);
+    return json_end(&w) == VVS_OK ? 0 : -1;
+}

@@ -1,0 +1,70 @@
+/* fuzz_pts.c - fuzz target of the .pts reader (examples/common/pts.c).
+ *
+ * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()
+ * replays the files named on the command line (a corpus, or crashes found
+ * earlier), so the same file runs in CI with only a C compiler.
+ * Invariants checked: the parser never reads outside text[len], every
+ * failure carries a line number, and a parsed set is internally consistent.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pts.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static vvs_point pool[4096];
+static pts_set set;
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    /* a private copy, so ASan sees any read past the end */
+    char *text = malloc(size ? size : 1);
+    diag d;
+    vvs_err rc;
+    int32_t i, total = 0;
+    if (!text)
+        return 0;
+    if (size)
+        memcpy(text, data, size);
+    pts_init(&set, pool, (int32_t)(sizeof pool / sizeof pool[0]));
+    rc = pts_parse(&set, text, size, &d);
+    if (rc != VVS_OK) {
+        if (d.line < 1 || d.msg[0] == '\0')
+            abort();
+    } else {
+        if (set.nviews < 1 || set.width < 1 || set.height < 1)
+            abort();
+        for (i = 0; i < set.nviews; i++) {
+            if (set.views[i].n < 1 || set.views[i].first != total)
+                abort();
+            total += set.views[i].n;
+        }
+        if (total != set.npts)
+            abort();
+    }
+    free(text);
+    return 0;
+}
+
+#ifndef VVS_LIBFUZZER
+int main(int argc, char **argv)
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        FILE *f = fopen(argv[i], "rb");
+        static uint8_t buf[1 << 20];
+        size_t n;
+        if (!f) {
+            perror(argv[i]);
+            return 1;
+        }
+        n = fread(buf, 1, sizeof buf, f);
+        fclose(f);
+        LLVMFuzzerTestOneInput(buf, n);
+    }
+    printf("fuzz_pts: replayed %d input%s\n", argc - 1, argc == 2 ? "" : "s");
+    return 0;
+}
+#endif
