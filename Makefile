@@ -70,6 +70,10 @@ TEST_LIBS := -lcmocka -lm
 # rules and may append to TEST_BIN, TEST_SH and CHECK_EXTRA (targets that
 # `make check` runs after the host suites).
 CHECK_EXTRA :=
+# Debian packages the test suite needs (installed by deps-test when missing);
+# fragments append theirs.
+TEST_PKGS := libcmocka-dev libeigen3-dev python3-opencv clang g++
+.DEFAULT_GOAL := all
 -include $(sort $(wildcard mk/*.mk))
 
 .PHONY: all lib test check demo examples clean help deps deps-test install sizes stack lint
@@ -121,8 +125,6 @@ test: $(TEST_BIN) $(CLI)
 demo: $(CLI)
 	$(CLI) demo
 
-# Debian packages the test suite needs (installed when missing; root on Debian).
-TEST_PKGS := libcmocka-dev libeigen3-dev python3-opencv clang g++
 deps-test:
 	@missing=""; for p in $(TEST_PKGS); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
@@ -164,4 +166,4 @@ help:
 	@echo "make install   install headers and library under PREFIX=$(PREFIX)"
 	@echo "make clean     remove build/"
 
--include $(CORE_OBJ:.o=.d) $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d)
+-include $(CORE_OBJ:.o=.d) $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d)

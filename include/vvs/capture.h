@@ -30,7 +30,8 @@
  * - Frames the device flags as corrupt or that are shorter than the format
  *   needs are dropped and recycled inside acquire; frame.dropped counts them.
  * - Failures are vvs_err codes, never printing, never exit:
- *     VVS_ERR_NOT_FOUND   no such device / camera / file
+ *     VVS_ERR_NOT_FOUND   no such device / camera / file; the file port's
+ *                         end of sequence
  *     VVS_ERR_BUSY        device owned by another user, or all buffers held
  *     VVS_ERR_UNSUPPORTED no usable pixel format, not a capture device
  *     VVS_ERR_TIMEOUT / VVS_ERR_AGAIN   no frame in time / not ready

@@ -1,0 +1,99 @@
+# ports.mk - capture ports (host side) and their tests.
+#
+#   $(BUILDDIR)/libvvsports.a      common dispatch, V4L2, fake, file ports (C99)
+#   $(BUILDDIR)/libvvslibcamera.a  libcamera port (C++17), only when
+#                                  `pkg-config libcamera` works
+#
+# Knobs: VVS_WITH_TURBOJPEG=0|1 (default: 1 when pkg-config finds
+#        libturbojpeg) decodes MJPEG in the V4L2 port and the file port.
+#        VVS_WITH_LIBCAMERA=0|1 (default: 1 when pkg-config finds libcamera).
+# A program using the ports links  libvvsports.a [libvvslibcamera.a] libvvs.a
+# plus $(PORTS_LDLIBS).
+
+# First rule of the fragment, so the default goal stays `all`.
+all: ports
+
+ifndef VVS_WITH_TURBOJPEG
+VVS_WITH_TURBOJPEG := $(shell pkg-config --exists libturbojpeg 2>/dev/null && echo 1 || echo 0)
+endif
+ifndef VVS_WITH_LIBCAMERA
+VVS_WITH_LIBCAMERA := $(shell pkg-config --exists libcamera 2>/dev/null && echo 1 || echo 0)
+endif
+
+PORTS_SRC := $(sort $(wildcard ports/common/*.c ports/v4l2/*.c ports/fake/*.c ports/file/*.c))
+PORTS_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(PORTS_SRC))
+PORTSLIB := $(BUILDDIR)/libvvsports.a
+PORTS_DEFS :=
+PORTS_LDLIBS :=
+ifeq ($(VVS_WITH_TURBOJPEG),1)
+PORTS_DEFS += -DVVS_WITH_TURBOJPEG
+PORTS_LDLIBS += $(shell pkg-config --libs libturbojpeg)
+endif
+
+# Ports are POSIX host code; their own feature macros sit in each file.
+$(PORTS_OBJ): CPPFLAGS += $(PORTS_DEFS)
+$(PORTSLIB): $(PORTS_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(AR) rcs $@ $^
+
+# libcamera: C++17; its headers are system headers (-isystem) so -Werror
+# applies to vvs code only.
+LIBCAMERA_SRC := $(sort $(wildcard ports/libcamera/*.cpp))
+LIBCAMERA_OBJ := $(patsubst %.cpp,$(BUILDDIR)/%.o,$(LIBCAMERA_SRC))
+LIBCAMERALIB := $(BUILDDIR)/libvvslibcamera.a
+ifeq ($(VVS_WITH_LIBCAMERA),1)
+LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell pkg-config --cflags libcamera))
+LIBCAMERA_LIBS := $(shell pkg-config --libs libcamera) -lpthread
+PORTS_ALL := $(PORTSLIB) $(LIBCAMERALIB)
+else
+PORTS_ALL := $(PORTSLIB)
+endif
+$(BUILDDIR)/ports/libcamera/%.o: ports/libcamera/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(CPPFLAGS) $(LIBCAMERA_CFLAGS) $(CXXFLAGS) -c $< -o $@
+$(LIBCAMERALIB): $(LIBCAMERA_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(AR) rcs $@ $^
+
+.PHONY: ports ports-headers deps-ports
+ports: $(PORTS_ALL)
+
+# Unit tests of the ports (tests/unit/test_<port>.c are already in TEST_BIN
+# by the top wildcard); they link the port library in front of the core.
+PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_fake test_file)
+$(PORTS_TESTS): $(PORTSLIB)
+$(PORTS_TESTS): TEST_LIBS := $(PORTSLIB) $(LIB) $(PORTS_LDLIBS) -lcmocka -lm
+$(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)
+
+# tests/unit/test_libcamera.cpp compiles to a "skipped" stub without
+# libcamera; with it, it links the port and libcamera.
+ifeq ($(VVS_WITH_LIBCAMERA),1)
+$(BUILDDIR)/tests/test_libcamera: $(LIBCAMERALIB) $(PORTSLIB)
+$(BUILDDIR)/tests/test_libcamera: TEST_CPPFLAGS += $(LIBCAMERA_CFLAGS) -DVVS_WITH_LIBCAMERA -Iports/libcamera
+$(BUILDDIR)/tests/test_libcamera: TEST_LIBS := $(LIBCAMERALIB) $(PORTSLIB) $(LIB) $(LIBCAMERA_LIBS) -lcmocka -lm
+endif
+
+# Every public capture header compiles alone as C99 and as C++.
+PORTS_HEADERS := $(sort $(wildcard include/vvs/capture*.h))
+ports-headers:
+	@mkdir -p $(BUILDDIR); for h in $(PORTS_HEADERS); do \
+	  printf '#include "%s"\n' "$${h#include/}" > $(BUILDDIR)/hdr_check.c; \
+	  $(CC) -std=c99 $(WARN) $(VVS_CFLAGS) -c $(BUILDDIR)/hdr_check.c -o $(BUILDDIR)/hdr_check.o || exit 1; \
+	  $(CXX) -x c++ -std=c++17 -Wall -Wextra -Wshadow -Werror $(VVS_CFLAGS) -c $(BUILDDIR)/hdr_check.c -o $(BUILDDIR)/hdr_check.o || exit 1; \
+	done; rm -f $(BUILDDIR)/hdr_check.c $(BUILDDIR)/hdr_check.o; echo "ports-headers: $(words $(PORTS_HEADERS)) headers compile alone (C99, C++17)"
+CHECK_EXTRA += ports-headers
+
+# Debian packages the ports and their tests need.  (TEST_PKGS is assigned
+# after the fragments are included, so it is extended through a target.)
+PORTS_PKGS := linux-libc-dev pkg-config libcamera-dev libturbojpeg0-dev
+deps-ports:
+	@missing=""; for p in $(PORTS_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	fi
+deps-test: deps-ports
+
+-include $(PORTS_OBJ:.o=.d) $(LIBCAMERA_OBJ:.o=.d)
