@@ -897,7 +897,9 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
     o_queue = o_cand + align_up((size_t)d.cap * sizeof(cand));
     o_lat = o_queue + align_up((size_t)d.cap * sizeof(int32_t));
     need = o_lat + align_up((size_t)d.n * sizeof(int32_t));
-    if (!work || work_len > SIZE_MAX / sizeof(vvs_real) || work_len * sizeof(vvs_real) < need)
+    /* the documented contract is the macro (it bounds need from above) */
+    if (!work || work_len < VVS_CHESSBOARD_WORK_LEN(img->width, t->rows, t->cols) ||
+        work_len > SIZE_MAX / sizeof(vvs_real) || work_len * sizeof(vvs_real) < need)
         return VVS_ERR_CAPACITY;
     dm_view_init(&d.v, img);
     if (d.v.w < 2 * BORDER + 4 || d.v.h < 2 * BORDER + 4)

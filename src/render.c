@@ -38,10 +38,17 @@ static int32_t region_at(const rctx *c, vvs_real u, vvs_real v)
     vvs_vec2 pix, xn;
     vvs_real dx, dy, dz, lam, X, Y;
     const vvs_target *t = c->t;
-    pix.x = u;
-    pix.y = v;
-    if (vvs_camera_undistort(c->cam, &pix, &xn) != VVS_OK)
-        return REG_BACKGROUND;
+    if (c->cam->model == VVS_MODEL_PERSPECTIVE) {
+        /* the model's undistortion in closed form, without the per-call
+         * validation (the camera was checked once) */
+        xn.x = (u - c->cam->p[VVS_P_U0]) / c->cam->p[VVS_P_PX];
+        xn.y = (v - c->cam->p[VVS_P_V0]) / c->cam->p[VVS_P_PY];
+    } else {
+        pix.x = u;
+        pix.y = v;
+        if (vvs_camera_undistort(c->cam, &pix, &xn) != VVS_OK)
+            return REG_BACKGROUND;
+    }
     dx = c->M[0][0] * xn.x + c->M[0][1] * xn.y + c->M[0][2];
     dy = c->M[1][0] * xn.x + c->M[1][1] * xn.y + c->M[1][2];
     dz = c->M[2][0] * xn.x + c->M[2][1] * xn.y + c->M[2][2];
@@ -60,11 +67,13 @@ static int32_t region_at(const rctx *c, vvs_real u, vvs_real v)
         int32_t a, b;
         if (!(X >= c->bx0 && X < c->bx1 && Y >= c->by0 && Y < c->by1))
             return REG_PAPER;
-        a = (int32_t)dm_floor(X / c->s);
-        b = (int32_t)dm_floor(Y / c->s);
+        /* X / s + 1 >= 0 here, so truncation is floor */
+        a = (int32_t)(X / c->s + VVS_R(1.0)) - 1;
+        b = (int32_t)(Y / c->s + VVS_R(1.0)) - 1;
         a = dm_clampi(a, -1, t->cols - 1);
         b = dm_clampi(b, -1, t->rows - 1);
-        return REG_FIRST + (b + 1) * (t->cols + 1) + (a + 1);
+        /* cell index times two, plus one for white squares */
+        return REG_FIRST + 2 * ((b + 1) * (t->cols + 1) + (a + 1)) + ((a + b) & 1);
     } else {
         /* nearest disc centre: rows floor(Y/s) and floor(Y/s) + 1 */
         vvs_real fy = dm_floor(Y / c->s);
@@ -97,11 +106,8 @@ static vvs_real reflectance(const rctx *c, int32_t id)
         return c->bg;
     if (id == REG_PAPER)
         return VVS_R(1.0);
-    if (c->t->type == VVS_TARGET_CHESSBOARD) {
-        int32_t k = id - REG_FIRST;
-        int32_t a = k % (c->t->cols + 1) - 1, b = k / (c->t->cols + 1) - 1;
-        return ((a + b) & 1) == 0 ? c->ink : VVS_R(1.0);
-    }
+    if (c->t->type == VVS_TARGET_CHESSBOARD)
+        return ((id - REG_FIRST) & 1) == 0 ? c->ink : VVS_R(1.0);
     return c->ink;
 }
 
@@ -336,10 +342,13 @@ vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_
             int32_t y = r - K;
             uint8_t *dst = out->data + (size_t)y * (size_t)out->stride;
             int in_occ_row = y >= o.occluder[1] && y < o.occluder[3];
+            const vvs_real *rp[2 * VVS_RENDER_MAX_BLUR_RADIUS + 1];
+            for (i = 0; i < nring; i++)
+                rp[i] = ring + (size_t)((y + i) % nring) * (size_t)w;
             for (x = 0; x < w; x++) {
                 vvs_real val = VVS_R(0.0);
                 for (i = 0; i < nring; i++)
-                    val += kern[i] * ring[(size_t)((y + i) % nring) * (size_t)w + (size_t)x];
+                    val += kern[i] * rp[i][x];
                 if (o.noise_sigma > VVS_R(0.0)) {
                     vvs_real g;
                     if (have_spare) {
@@ -362,12 +371,11 @@ vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_
                 }
                 if (in_occ_row && x >= o.occluder[0] && x < o.occluder[2])
                     val = o.occluder_grey;
-                val = dm_floor(val + VVS_R(0.5));
-                if (val < VVS_R(0.0))
+                if (!(val > VVS_R(0.0)))
                     val = VVS_R(0.0);
                 if (val > VVS_R(255.0))
                     val = VVS_R(255.0);
-                dst[x] = (uint8_t)(int32_t)val;
+                dst[x] = (uint8_t)(int32_t)(val + VVS_R(0.5)); /* round half up */
             }
         }
     }

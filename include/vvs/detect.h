@@ -1,0 +1,128 @@
+/* vvs/detect.h - calibration-target detection in 8-bit grayscale frames.
+ *
+ * Theory (chessboard).  An inner corner of a chessboard is an X-junction:
+ * four sectors, alternately dark and bright, bounded by two straight lines
+ * through the corner (straight lines stay straight under perspective).  The
+ * detector
+ *  1. scores every pixel with the ChESS response (Bennett & Lasenby 2014) on
+ *     a 16-sample ring of radius 4 px, with a cheap two-term pre-test that
+ *     rejects flat areas, over a rolling buffer of 7 rows (no full-frame
+ *     storage); keeps local maxima (7 x 7) that pass a 32-sample ring test at
+ *     radius 4 px: exactly four dark/bright transitions, pairwise opposite
+ *     (two lines through the centre), which gives each candidate its two edge
+ *     directions and its colour phase; the strongest candidates are kept in a
+ *     bounded heap;
+ *  2. links each candidate to its nearest neighbour along each of its four
+ *     half-lines when the neighbour has a matching line, the opposite colour
+ *     phase and the segment between them is an edge (dark on one side, bright
+ *     on the other, all along); links must be mutual;
+ *  3. walks each linked component (breadth first, no recursion), giving every
+ *     corner integer lattice coordinates and checking they are consistent;
+ *     a component is a board only if it is exactly rows x cols, fully
+ *     populated, and every square has the colour its parity demands;
+ *  4. orders the corners (below), refines each one to sub-pixel by the
+ *     gradient-orthogonality condition (cornerSubPix-like: the image gradient
+ *     at every pixel near a corner is orthogonal to the vector to the corner;
+ *     gradients at integer pixels, Gaussian weights re-centred at each
+ *     iteration, so there is no interpolation bias) and checks that rows and
+ *     columns stay smooth.  Anything else is VVS_ERR_NOT_FOUND: a partial,
+ *     extended or inconsistent board is never returned.
+ *
+ * Ordering (see vvs/target.h for the model): corner (i, j) is row i, column
+ * j, index i cols + j, object point (j s, i s, 0).  The board is assumed seen
+ * from its printed side, so going from the +x (column) direction to the +y
+ * (row) direction is a turn towards increasing image angle (clockwise on
+ * screen, v pointing down).  Of the orderings the lattice allows (two when
+ * rows != cols, four when rows == cols), those whose square between corners
+ * 0, 1, cols, cols + 1 is black are kept.  When rows + cols is odd that
+ * leaves exactly one: the origin is fixed on the board under any rotation.
+ * When rows + cols is even the board is symmetric under a half turn (and a
+ * quarter turn when rows == cols is even) and colour cannot tell the
+ * orderings apart; the detector then takes the one whose +x axis (corner 0
+ * to corner cols - 1) points most to the right in the image (largest u
+ * component), and says so in vvs_chessboard_info.symmetric.  Use a board
+ * with rows + cols odd (9 x 6, 7 x 4...) when the origin must be stable.
+ *
+ * Limits: squares of at least ~10 px (20 px recommended) in the image,
+ * corners at least 7 px inside the frame, contrast of min_contrast grey
+ * levels between dark and bright squares.
+ *
+ * Memory: the caller's workspace of VVS_CHESSBOARD_WORK_LEN(width, rows, cols)
+ * reals (an integer constant expression, so a static array works), aligned
+ * as a vvs_real array.  Nothing else is kept between calls.
+ */
+#ifndef VVS_DETECT_H
+#define VVS_DETECT_H
+
+#include "vvs/types.h"
+#include "vvs/error.h"
+#include "vvs/image.h"
+#include "vvs/target.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- internal: visible only so that the workspace size below is an
+ * integer constant expression.  Do not use. ---- */
+typedef struct vvs__cb_cand {
+    vvs_real x, y;       /* pixels */
+    vvs_real sx, sy;     /* pixels, refined */
+    vvs_real dir[4][2];  /* unit half-line directions, by increasing angle */
+    vvs_real lo, hi;     /* mean dark / bright grey level on the ring */
+    int32_t resp;        /* ChESS response */
+    int32_t pol;         /* +1: sector from dir 0 to dir 1 is bright; -1 dark */
+    int32_t link[4];     /* neighbour along dir k, -1 if none */
+    int32_t back[4];     /* the neighbour's half-line pointing back */
+    int32_t gi, gj;      /* lattice coordinates in the component */
+    int32_t off, comp;   /* lattice rotation of dir 0, component id */
+} vvs__cb_cand;
+#define VVS__CB_RESP_ROWS 7
+/* ---- end of internal ---- */
+
+/* Most X-corner candidates kept for a rows x cols board. */
+#define VVS_CHESSBOARD_MAX_CAND(rows, cols) (3 * (size_t)(rows) * (size_t)(cols) + 256)
+
+/* Reals of workspace for frames up to width pixels wide. */
+#define VVS_CHESSBOARD_WORK_LEN(width, rows, cols)                                               \
+    ((VVS__CB_RESP_ROWS * (size_t)(width) * sizeof(int32_t) +                                  \
+      VVS_CHESSBOARD_MAX_CAND(rows, cols) * (sizeof(vvs__cb_cand) + sizeof(int32_t)) +         \
+      (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 4 * sizeof(vvs_real) +               \
+      sizeof(vvs_real) - 1) / sizeof(vvs_real))
+
+/* Options.  A zeroed struct means all defaults. */
+typedef struct vvs_chessboard_opts {
+    int32_t min_contrast; /* grey levels between dark and bright squares at a
+                             corner, [4, 255]; 0 -> 20 */
+    int32_t refine_win;   /* sub-pixel half window, pixels, [2, 8]; 0 -> from the
+                             local corner spacing */
+} vvs_chessboard_opts;
+
+/* What the detector saw (written on success and on failure). */
+typedef struct vvs_chessboard_info {
+    int32_t candidates;      /* X-corner candidates kept after the scan */
+    int32_t largest;         /* corners in the largest consistent component */
+    int32_t symmetric;       /* 1: colour could not fix the origin; the image
+                                position rule chose it (see above) */
+    vvs_real contrast;       /* mean bright - dark at the board's corners, grey levels */
+    vvs_real min_spacing_px; /* shortest / longest distance between neighbouring */
+    vvs_real max_spacing_px; /* corners of the board, pixels */
+} vvs_chessboard_info;
+
+/* Find a chessboard t (t->type VVS_TARGET_CHESSBOARD, rows and cols >= 3)
+ * in img, of which img_len bytes are readable (SIZE_MAX if unknown).
+ * On success pts[0 .. rows*cols - 1] receive the object points and refined
+ * pixels in target order, ready for the solvers.  opts and info may be NULL.
+ * Errors: VVS_ERR_INVALID (bad image view, target, options),
+ * VVS_ERR_CAPACITY (img_len, work_len or pts_cap too small),
+ * VVS_ERR_NOT_FOUND (no complete, consistent board).  pts is written only
+ * on success. */
+vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_target *t,
+                              const vvs_chessboard_opts *opts, vvs_real *work, size_t work_len,
+                              vvs_point *pts, int32_t pts_cap, vvs_chessboard_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VVS_DETECT_H */
