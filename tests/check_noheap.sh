@@ -1,14 +1,19 @@
 #!/bin/sh
 # Fails if a core object references an allocator or any symbol outside the
 # allow-list of libm / string functions (nm -u on the static libraries).
+# NM=arm-none-eabi-nm (or another target's nm) for cross-built libraries.
+# On ARM EABI targets the run-time helpers of libgcc (__aeabi_*: soft-float
+# arithmetic, integer division, 64-bit shifts) are allowed too; gcc turns
+# sin+cos of one angle into sincos/sincosf.
 set -eu
-allow='^(sqrt|sqrtf|fabs|fabsf|sin|sinf|cos|cosf|atan2|atan2f|acos|acosf|asin|asinf|floor|floorf|ceil|ceilf|exp|expf|log|logf|pow|powf|memcpy|memset|memmove|strcmp|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_)$'
+NM=${NM:-nm}
+allow='^(sqrt|sqrtf|fabs|fabsf|sin|sinf|cos|cosf|sincos|sincosf|atan2|atan2f|acos|acosf|asin|asinf|floor|floorf|ceil|ceilf|exp|expf|log|logf|pow|powf|memcpy|memset|memmove|strcmp|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_|__aeabi_[a-z0-9]+)$'
 status=0
 for lib in "$@"; do
   [ -f "$lib" ] || { echo "check_noheap: missing $lib"; exit 1; }
-  bad=$(nm -u "$lib" 2>/dev/null | awk '{print $NF}' | grep -v ':$' | sort -u | grep -Ev "$allow" || true)
+  bad=$($NM -u "$lib" 2>/dev/null | awk '{print $NF}' | grep -v ':$' | sort -u | grep -Ev "$allow" || true)
   # symbols defined inside the library itself are not external
-  defined=$(nm --defined-only "$lib" 2>/dev/null | awk 'NF==3{print $3}' | sort -u)
+  defined=$($NM --defined-only "$lib" 2>/dev/null | awk 'NF==3{print $3}' | sort -u)
   ext=""
   for s in $bad; do echo "$defined" | grep -qx "$s" || ext="$ext $s"; done
   if [ -n "$ext" ]; then echo "check_noheap: $lib references:$ext"; status=1;
