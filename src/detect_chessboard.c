@@ -91,6 +91,7 @@ typedef struct det {
     int32_t *queue;   /* cap entries */
     int32_t *lattice; /* n entries */
     int32_t *resp;    /* VVS__CB_RESP_ROWS x w */
+    uint8_t *act;     /* 2 x (w / 2 + 2): pre-test on the even lattice */
 } det;
 
 /* ---------------------------------------------------------------------- */
@@ -103,42 +104,99 @@ static vvs_real dist2_(vvs_real ax, vvs_real ay, vvs_real bx, vvs_real by)
     return (ax - bx) * (ax - bx) + (ay - by) * (ay - by);
 }
 
-/* ChESS response of one row y (inside [RESP_R, h - RESP_R)); 0 elsewhere. */
-static void response_row(const det *d, int32_t y, const ptrdiff_t *off, int32_t *out)
+/* Cheap pre-tests on every other ring sample.  pre_weak: two of the four
+ * ChESS sums; flat areas fail it, edges pass; robust to being a pixel or
+ * two off a corner, so it runs on the even lattice.  pre_strong: the same
+ * sums minus the four opposite differences (the ChESS response on half the
+ * ring); edges fail it too, but it needs the pixel next to the corner. */
+static int32_t pre_weak(const uint8_t *b, const ptrdiff_t *off)
+{
+    int32_t s0 = (int32_t)b[off[0]] + b[off[8]] - b[off[4]] - b[off[12]];
+    int32_t s2 = (int32_t)b[off[2]] + b[off[10]] - b[off[6]] - b[off[14]];
+    return iabs32(s0) + iabs32(s2);
+}
+
+/* Pre-test on the even pixels of an even row y: act[x / 2] = 1 where it
+ * passes.  act holds w / 2 + 2 entries; span[0..1] receives the first and
+ * last active index (span[0] > span[1]: none). */
+static void lattice_row(const det *d, int32_t y, const ptrdiff_t *off, uint8_t *act, int32_t *span)
 {
     const dm_view *v = &d->v;
     const uint8_t *row = v->p + (ptrdiff_t)y * v->rs;
-    int32_t x, w = v->w, pre = d->min_contrast, thr = 2 * d->min_contrast;
-    memset(out, 0, (size_t)w * sizeof(int32_t));
-    for (x = RESP_R; x < w - RESP_R; x++) {
-        const uint8_t *b = row + (ptrdiff_t)x * v->ps;
-        int32_t s0, s1, s2, s3, sr, dr, sum, loc, mr, r, k;
-        int32_t i0 = b[off[0]], i4 = b[off[4]], i8 = b[off[8]], i12 = b[off[12]];
-        int32_t i2 = b[off[2]], i6 = b[off[6]], i10 = b[off[10]], i14 = b[off[14]];
-        int32_t i1, i3, i5, i7, i9, i11, i13, i15;
-        s0 = i0 + i8 - i4 - i12;
-        s2 = i2 + i10 - i6 - i14;
-        if (iabs32(s0) + iabs32(s2) < pre)
+    int32_t x, pre = d->min_contrast;
+    memset(act, 0, (size_t)(v->w / 2 + 2));
+    span[0] = v->w;
+    span[1] = -1;
+    if (y < RESP_R || y >= v->h - RESP_R)
+        return;
+    for (x = RESP_R; x < v->w - RESP_R; x += 2)
+        if (pre_weak(row + (ptrdiff_t)x * v->ps, off) >= pre) {
+            act[x >> 1] = 1;
+            if (span[0] > (x >> 1))
+                span[0] = x >> 1;
+            span[1] = x >> 1;
+        }
+}
+
+/* Full ChESS response at one pixel: SR - DR - 16 |ring mean - local mean|
+ * (Bennett & Lasenby), kept when >= 2 min_contrast, else 0. */
+static int32_t chess(const det *d, const uint8_t *b, const ptrdiff_t *off)
+{
+    const dm_view *v = &d->v;
+    int32_t i[16], k, s0, s1, s2, s3, sr, dr = 0, sum = 0, loc, mr, r;
+    for (k = 0; k < 16; k += 2)
+        i[k] = b[off[k]];
+    s0 = i[0] + i[8] - i[4] - i[12];
+    s2 = i[2] + i[10] - i[6] - i[14];
+    /* pre_strong */
+    if (iabs32(s0) + iabs32(s2) - iabs32(i[0] - i[8]) - iabs32(i[4] - i[12]) - iabs32(i[2] - i[10]) -
+            iabs32(i[6] - i[14]) < d->min_contrast / 2)
+        return 0;
+    for (k = 1; k < 16; k += 2)
+        i[k] = b[off[k]];
+    for (k = 0; k < 16; k++)
+        sum += i[k];
+    s1 = i[1] + i[9] - i[5] - i[13];
+    s3 = i[3] + i[11] - i[7] - i[15];
+    sr = iabs32(s0) + iabs32(s1) + iabs32(s2) + iabs32(s3);
+    for (k = 0; k < 8; k++)
+        dr += iabs32(i[k] - i[k + 8]);
+    loc = (int32_t)b[0] + b[-v->ps] + b[v->ps] + b[-v->rs] + b[v->rs];
+    mr = iabs32(5 * sum - 16 * loc) / 5;
+    r = sr - dr - mr;
+    return r >= 2 * d->min_contrast ? r : 0;
+}
+
+/* Response of row y at the pixels next (Chebyshev distance 1) to an active
+ * lattice point of rows la / lb (the lattice rows around y); writes only
+ * inside [*lo, *hi], the span it returns (empty: lo > hi). */
+static void response_row(const det *d, int32_t y, const ptrdiff_t *off, const uint8_t *la,
+                         const uint8_t *lb, int32_t i0, int32_t i1, int32_t *out, int32_t *lo,
+                         int32_t *hi)
+{
+    const dm_view *v = &d->v;
+    const uint8_t *row = v->p + (ptrdiff_t)y * v->rs;
+    int32_t i, w = v->w;
+    *lo = w;
+    *hi = -1;
+    /* lattice indices i0 - 1 .. i1 (x = 2i - 1 .. 2i + 1 covers 2 i1 + 1) */
+    for (i = i0 > 1 ? i0 - 1 : 1; i <= i1; i++) {
+        int32_t m0 = la[i] | lb[i], m1 = la[i + 1] | lb[i + 1], x;
+        if (!(m0 | m1))
             continue;
-        i1 = b[off[1]];
-        i3 = b[off[3]];
-        i5 = b[off[5]];
-        i7 = b[off[7]];
-        i9 = b[off[9]];
-        i11 = b[off[11]];
-        i13 = b[off[13]];
-        i15 = b[off[15]];
-        s1 = i1 + i9 - i5 - i13;
-        s3 = i3 + i11 - i7 - i15;
-        sr = iabs32(s0) + iabs32(s1) + iabs32(s2) + iabs32(s3);
-        dr = iabs32(i0 - i8) + iabs32(i1 - i9) + iabs32(i2 - i10) + iabs32(i3 - i11) +
-             iabs32(i4 - i12) + iabs32(i5 - i13) + iabs32(i6 - i14) + iabs32(i7 - i15);
-        sum = i0 + i1 + i2 + i3 + i4 + i5 + i6 + i7 + i8 + i9 + i10 + i11 + i12 + i13 + i14 + i15;
-        loc = (int32_t)b[0] + b[-v->ps] + b[v->ps] + b[-v->rs] + b[v->rs];
-        mr = iabs32(5 * sum - 16 * loc) / 5;
-        r = sr - dr - mr;
-        k = r >= thr ? r : 0;
-        out[x] = k;
+        for (x = 2 * i - (m0 ? 1 : 0); x <= 2 * i + 1; x++) {
+            int32_t r;
+            if (x < RESP_R || x >= w - RESP_R)
+                continue;
+            r = chess(d, row + (ptrdiff_t)x * v->ps, off);
+            out[x] = r;
+            if (r > 0) {
+                if (x < *lo)
+                    *lo = x;
+                if (x > *hi)
+                    *hi = x;
+            }
+        }
     }
 }
 
@@ -348,22 +406,45 @@ static const int32_t *resp_line(const det *d, int32_t y)
 static void scan(det *d)
 {
     ptrdiff_t off[16];
-    int32_t k, y, w = d->v.w, h = d->v.h;
+    int32_t k, y, w = d->v.w, h = d->v.h, lw = w / 2 + 2;
+    int32_t lo[VVS__CB_RESP_ROWS], hi[VVS__CB_RESP_ROWS], span[2][2];
+    uint8_t *lat[2];
+    lat[0] = d->act;
+    lat[1] = d->act + lw;
     for (k = 0; k < 16; k++)
         off[k] = (ptrdiff_t)resp_ring[k][1] * d->v.rs + (ptrdiff_t)resp_ring[k][0] * d->v.ps;
+    for (k = 0; k < VVS__CB_RESP_ROWS; k++) {
+        lo[k] = w;
+        hi[k] = -1;
+    }
+    memset(d->resp, 0, (size_t)VVS__CB_RESP_ROWS * (size_t)w * sizeof(int32_t));
     d->nc = 0;
+    lattice_row(d, 0, off, lat[0], span[0]);
     for (y = 0; y < h + NMS_R; y++) {
-        int32_t *line = d->resp + (size_t)(y % VVS__CB_RESP_ROWS) * (size_t)w;
-        int32_t yc = y - NMS_R, x;
-        if (y >= RESP_R && y < h - RESP_R)
-            response_row(d, y, off, line);
-        else
-            memset(line, 0, (size_t)w * sizeof(int32_t));
+        int32_t slot = y % VVS__CB_RESP_ROWS, yc = y - NMS_R, x;
+        int32_t *line = d->resp + (size_t)slot * (size_t)w;
+        /* clear what this slot held, then fill it with row y */
+        if (lo[slot] <= hi[slot])
+            memset(line + lo[slot], 0, (size_t)(hi[slot] - lo[slot] + 1) * sizeof(int32_t));
+        lo[slot] = w;
+        hi[slot] = -1;
+        if (y + 1 < h && ((y + 1) & 1) == 0)
+            lattice_row(d, y + 1, off, lat[((y + 1) >> 1) & 1], span[((y + 1) >> 1) & 1]);
+        if (y >= RESP_R && y < h - RESP_R) {
+            int32_t a = (y >> 1) & 1, b = (y & 1) ? ((y + 1) >> 1) & 1 : a;
+            int32_t i0 = span[a][0] < span[b][0] ? span[a][0] : span[b][0];
+            int32_t i1 = span[a][1] > span[b][1] ? span[a][1] : span[b][1];
+            if (i0 <= i1)
+                response_row(d, y, off, lat[a], lat[b], i0, i1, line, &lo[slot], &hi[slot]);
+        }
         if (yc < BORDER || yc >= h - BORDER)
             continue;
         {
+            int32_t cs = yc % VVS__CB_RESP_ROWS;
             const int32_t *lc = resp_line(d, yc);
-            for (x = BORDER; x < w - BORDER; x++) {
+            int32_t x0 = lo[cs] > BORDER ? lo[cs] : BORDER;
+            int32_t x1 = hi[cs] < w - BORDER - 1 ? hi[cs] : w - BORDER - 1;
+            for (x = x0; x <= x1; x++) {
                 int32_t v = lc[x], dy, dx, ismax = 1;
                 if (v <= 0)
                     continue;
@@ -468,6 +549,18 @@ static int levels_match(const cand *a, const cand *b)
            vvs__fabs(a->lo - b->lo) < LEVEL_FRAC * cm && vvs__fabs(a->hi - b->hi) < LEVEL_FRAC * cm;
 }
 
+/* The half-line of c closest to the direction (dx, dy). */
+static int32_t best_dir(const cand *c, vvs_real dx, vvs_real dy)
+{
+    vvs_real d0 = c->dir[0][0] * dx + c->dir[0][1] * dy, d1 = c->dir[1][0] * dx + c->dir[1][1] * dy;
+    if (vvs__fabs(d0) >= vvs__fabs(d1))
+        return d0 >= VVS_R(0.0) ? 0 : 2;
+    return d1 >= VVS_R(0.0) ? 1 : 3;
+}
+
+/* Each candidate's nearest compatible neighbour along each half-line, in
+ * one pass over unordered pairs; then the edge test on the winners; then
+ * only mutual links are kept. */
 static void link_all(det *d)
 {
     int32_t i, j, k;
@@ -475,59 +568,61 @@ static void link_all(det *d)
         for (k = 0; k < 4; k++) {
             d->c[i].link[k] = -1;
             d->c[i].back[k] = -1;
+            d->c[i].l2[k] = VVS_R(0.0);
         }
     for (i = 0; i < d->nc; i++) {
         cand *a = &d->c[i];
-        for (k = 0; k < 4; k++) {
-            int32_t best = -1, bm = -1;
-            vvs_real bestL2 = VVS_R(0.0);
-            for (j = 0; j < d->nc; j++) {
-                const cand *b = &d->c[j];
-                vvs_real dx = b->x - a->x, dy = b->y - a->y, L2 = dx * dx + dy * dy;
-                vvs_real bd = VVS_R(-2.0);
-                int32_t m, mm = -1;
-                if (j == i || L2 < MIN_DIST * MIN_DIST)
-                    continue;
-                if (best >= 0 && L2 >= bestL2)
-                    continue;
-                if (!along_ok(a->dir[k][0], a->dir[k][1], dx, dy))
-                    continue;
-                if (!levels_match(a, b))
-                    continue;
-                for (m = 0; m < 4; m++) {
-                    vvs_real dd = -(b->dir[m][0] * dx + b->dir[m][1] * dy);
-                    if (dd > bd) {
-                        bd = dd;
-                        mm = m;
-                    }
-                }
-                if (!along_ok(b->dir[mm][0], b->dir[mm][1], -dx, -dy))
-                    continue;
-                /* the square ahead (between global G and G + 1) changes colour */
-                if (sector(b, (mm + 2) & 3) != -sector(a, k))
-                    continue;
-                best = j;
-                bm = mm;
-                bestL2 = L2;
+        for (j = i + 1; j < d->nc; j++) {
+            cand *b = &d->c[j];
+            vvs_real dx = b->x - a->x, dy = b->y - a->y, L2 = dx * dx + dy * dy;
+            int32_t ka, kb, better_a, better_b;
+            if (L2 < MIN_DIST * MIN_DIST)
+                continue;
+            ka = best_dir(a, dx, dy);
+            kb = best_dir(b, -dx, -dy);
+            better_a = a->link[ka] < 0 || L2 < a->l2[ka];
+            better_b = b->link[kb] < 0 || L2 < b->l2[kb];
+            if (!better_a && !better_b)
+                continue;
+            if (!along_ok(a->dir[ka][0], a->dir[ka][1], dx, dy) ||
+                !along_ok(b->dir[kb][0], b->dir[kb][1], -dx, -dy))
+                continue;
+            if (!levels_match(a, b))
+                continue;
+            /* the square ahead (between global G and G + 1) changes colour */
+            if (sector(b, kb) != -sector(a, ka))
+                continue;
+            if (better_a) {
+                a->link[ka] = j;
+                a->back[ka] = kb;
+                a->l2[ka] = L2;
             }
-            if (best >= 0 && edge_test(d, a, &d->c[best], k)) {
-                a->link[k] = best;
-                a->back[k] = bm;
+            if (better_b) {
+                b->link[kb] = i;
+                b->back[kb] = ka;
+                b->l2[kb] = L2;
             }
         }
     }
+    for (i = 0; i < d->nc; i++)
+        for (k = 0; k < 4; k++) {
+            int32_t q = d->c[i].link[k];
+            if (q >= 0 && !edge_test(d, &d->c[i], &d->c[q], k))
+                d->c[i].link[k] = -2; /* no link along k */
+        }
     /* keep mutual links only */
     for (i = 0; i < d->nc; i++)
         for (k = 0; k < 4; k++) {
             int32_t q = d->c[i].link[k], m = d->c[i].back[k];
-            if (q >= 0 && (d->c[q].link[m] != i || d->c[q].back[m] != k)) {
-                d->c[i].link[k] = -2; /* marked; cleared below */
-            }
+            if (q >= 0 && (d->c[q].link[m] != i || d->c[q].back[m] != k))
+                d->c[i].back[k] = -3; /* marked; cleared below */
         }
     for (i = 0; i < d->nc; i++)
         for (k = 0; k < 4; k++)
-            if (d->c[i].link[k] == -2)
+            if (d->c[i].link[k] == -2 || d->c[i].back[k] == -3) {
                 d->c[i].link[k] = -1;
+                d->c[i].back[k] = -1;
+            }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -672,6 +767,13 @@ static int refine_corner(const det *d, int32_t hw, vvs_real *x, vvs_real *y)
     for (it = 0; it < REFINE_MAX_ITER; it++) {
         vvs_real a11 = VVS_R(0.0), a12 = VVS_R(0.0), a22 = VVS_R(0.0), b1 = VVS_R(0.0),
                  b2 = VVS_R(0.0), det2, nx, ny;
+        vvs_real wu[2 * REFINE_MAX_WIN + 3], wv[2 * REFINE_MAX_WIN + 3];
+        /* Gaussian weight exp(-r^2 / hw^2), separable */
+        for (u = -R; u <= R; u++) {
+            vvs_real du = (vvs_real)u - qx, dv = (vvs_real)u - qy;
+            wu[u + R] = dm_exp(-du * du * inv);
+            wv[u + R] = dm_exp(-dv * dv * inv);
+        }
         for (v = -R; v <= R; v++)
             for (u = -R; u <= R; u++) {
                 vvs_real du = (vvs_real)u - qx, dv = (vvs_real)v - qy, r2 = du * du + dv * dv, wgt;
@@ -680,7 +782,7 @@ static int refine_corner(const det *d, int32_t hw, vvs_real *x, vvs_real *y)
                 vvs_real gxx, gxy, gyy;
                 if (r2 > (vvs_real)(hw * hw) * VVS_R(1.0) + VVS_R(0.5))
                     continue;
-                wgt = dm_exp(-r2 * inv);
+                wgt = wu[u + R] * wv[v + R];
                 gxx = wgt * fx * fx;
                 gxy = wgt * fx * fy;
                 gyy = wgt * fy * fy;
@@ -856,7 +958,7 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
 {
     det d;
     vvs_err e;
-    size_t need, o_resp, o_cand, o_queue, o_lat;
+    size_t need, o_resp, o_cand, o_queue, o_lat, o_act;
     unsigned char *base;
     int32_t i, comp;
 
@@ -896,7 +998,8 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
     o_cand = o_resp + align_up(VVS__CB_RESP_ROWS * (size_t)img->width * sizeof(int32_t));
     o_queue = o_cand + align_up((size_t)d.cap * sizeof(cand));
     o_lat = o_queue + align_up((size_t)d.cap * sizeof(int32_t));
-    need = o_lat + align_up((size_t)d.n * sizeof(int32_t));
+    o_act = o_lat + align_up((size_t)d.n * sizeof(int32_t));
+    need = o_act + align_up(2 * ((size_t)img->width / 2 + 2));
     /* the documented contract is the macro (it bounds need from above) */
     if (!work || work_len < VVS_CHESSBOARD_WORK_LEN(img->width, t->rows, t->cols) ||
         work_len > SIZE_MAX / sizeof(vvs_real) || work_len * sizeof(vvs_real) < need)
@@ -909,6 +1012,7 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
     d.c = (cand *)(void *)(base + o_cand);
     d.queue = (int32_t *)(void *)(base + o_queue);
     d.lattice = (int32_t *)(void *)(base + o_lat);
+    d.act = base + o_act;
 
     scan(&d);
     dedupe(&d);

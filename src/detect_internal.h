@@ -71,10 +71,11 @@ static inline vvs_real dm_bilinear(const dm_view *v, vvs_real x, vvs_real y)
         x = VVS_R(0.0);
     if (!(y >= VVS_R(0.0)))
         y = VVS_R(0.0);
-    fx = dm_floor(x);
-    fy = dm_floor(y);
-    ix = fx < (vvs_real)(v->w - 2) ? (int32_t)fx : v->w - 2;
-    iy = fy < (vvs_real)(v->h - 2) ? (int32_t)fy : v->h - 2;
+    /* x, y >= 0 here: truncation is floor */
+    fx = x < (vvs_real)(v->w - 2) ? x : (vvs_real)(v->w - 2);
+    fy = y < (vvs_real)(v->h - 2) ? y : (vvs_real)(v->h - 2);
+    ix = (int32_t)fx;
+    iy = (int32_t)fy;
     ax = x - (vvs_real)ix;
     ay = y - (vvs_real)iy;
     if (ax > VVS_R(1.0))

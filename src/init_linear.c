@@ -79,118 +79,182 @@ static void plane_point(const vvs_point *p, const vvs_mat3 *Q, const vvs_vec3 *c
     *b = Q->m[1][0] * dx + Q->m[1][1] * dy + Q->m[1][2] * dz;
 }
 
-/* Hartley normalisation of image points: centroid and mean distance. */
-static vvs_err image_norm(const vvs_point *pts, int32_t n, const vvs_camera *cam, vvs_real T[3])
+/* Hartley-style normalisation x' = s (x - m), from first and second
+ * moments (RMS distance sqrt(2) instead of the mean distance: one pass). */
+static vvs_err norm_from_moments(vvs_real n, vvs_real sx, vvs_real sy, vvs_real sxx, vvs_real syy,
+                                 vvs_real T[3])
 {
-    vvs_real mx = VVS_R(0.0), my = VVS_R(0.0), d = VVS_R(0.0), x, y;
-    int32_t i;
-    for (i = 0; i < n; i++) {
-        if (image_point(cam, &pts[i], &x, &y) != VVS_OK)
-            return VVS_ERR_DEGENERATE;
-        mx += x;
-        my += y;
-    }
-    mx /= (vvs_real)n;
-    my /= (vvs_real)n;
-    for (i = 0; i < n; i++) {
-        (void)image_point(cam, &pts[i], &x, &y);
-        d += vvs__sqrt(vvs__sq(x - mx) + vvs__sq(y - my));
-    }
-    d /= (vvs_real)n;
-    if (!(d > VVS_R(0.0)) || !vvs__finite(d))
+    vvs_real mx = sx / n, my = sy / n;
+    vvs_real var = (sxx - sx * mx + syy - sy * my) / n;
+    if (!(var > VVS_R(0.0)) || !vvs__finite(var))
         return VVS_ERR_DEGENERATE;
     T[0] = mx;
     T[1] = my;
-    T[2] = VVS_R(1.4142135623730951) / d; /* x' = s (x - m) */
+    T[2] = VVS_R(1.4142135623730951) / vvs__sqrt(var);
+    return VVS_OK;
+}
+
+/* First pass: normalisation of the image points (Ti) and, when Q is given,
+ * of the plane coordinates (To); else of the 3-D points (To: mean, scale). */
+static vvs_err normalisations(const vvs_point *pts, int32_t n, const vvs_mat3 *Q, const vvs_vec3 *c,
+                              const vvs_camera *cam, vvs_real Ti[3], vvs_real To[4])
+{
+    vvs_real sx = 0, sy = 0, sxx = 0, syy = 0, sa = 0, sb = 0, sz = 0, saa = 0, sbb = 0, szz = 0;
+    vvs_real fn = (vvs_real)n;
+    int32_t i;
+    vvs_err e;
+    for (i = 0; i < n; i++) {
+        vvs_real x, y, a, b, z = VVS_R(0.0);
+        if (image_point(cam, &pts[i], &x, &y) != VVS_OK)
+            return VVS_ERR_DEGENERATE;
+        if (Q) {
+            plane_point(&pts[i], Q, c, &a, &b);
+        } else {
+            a = pts[i].obj.x;
+            b = pts[i].obj.y;
+            z = pts[i].obj.z;
+        }
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        syy += y * y;
+        sa += a;
+        sb += b;
+        sz += z;
+        saa += a * a;
+        sbb += b * b;
+        szz += z * z;
+    }
+    if ((e = norm_from_moments(fn, sx, sy, sxx, syy, Ti)) != VVS_OK)
+        return e;
+    {
+        vvs_real ma = sa / fn, mb = sb / fn, mz = sz / fn;
+        vvs_real var = (saa - sa * ma + sbb - sb * mb + szz - sz * mz) / fn;
+        if (!(var > VVS_R(0.0)) || !vvs__finite(var))
+            return VVS_ERR_DEGENERATE;
+        To[0] = ma;
+        To[1] = mb;
+        To[2] = mz;
+        /* sqrt(2) for a plane, sqrt(3) for a volume: unit RMS per axis */
+        To[3] = (Q ? VVS_R(1.4142135623730951) : VVS_R(1.7320508075688772)) / vvs__sqrt(var);
+    }
+    return VVS_OK;
+}
+
+/* Mirror the upper triangle, factor, solve: the inhomogeneous normal
+ * equations of a homography (8) or DLT (11). */
+static vvs_err solve_normal(int32_t n, vvs_real *N, vvs_real *rhs)
+{
+    int32_t j, k;
+    for (j = 0; j < n; j++)
+        for (k = 0; k < j; k++)
+            N[j * n + k] = N[k * n + j];
+    if (vvs__chol(n, N, n) != VVS_OK)
+        return VVS_ERR_DEGENERATE;
+    vvs__chol_solve(n, N, n, rhs);
     return VVS_OK;
 }
 
 vvs_err vvs__homography(const vvs_point *pts, int32_t n, const vvs_mat3 *Q, const vvs_vec3 *c,
                         const vvs_camera *cam, vvs_real H[3][3])
 {
-    vvs_real Ti[3], To[3], a9[81], h[9], ma = VVS_R(0.0), mb = VVS_R(0.0), d = VVS_R(0.0);
-    vvs_real Hn[3][3], A[3][3], B[3][3];
+    /* Rows of the DLT system with h33 = 1, P = (a, b, 1), q = (a, b):
+     *   [P 0 -x q] h = x,   [0 P -y q] h = y.
+     * Its normal matrix is made of moments: sum P P^T (twice), -sum x P q^T,
+     * -sum y P q^T, sum (x^2 + y^2) q q^T; 22 sums per point instead of the
+     * 72 products of the 8 x 8 outer products.  In normalised coordinates
+     * the plane's centroid maps near the image centroid, so h33 dominates
+     * and fixing it is well posed. */
+    enum { AA, AB, BB, A_, B_, XAA, XAB, XBB, XA, XB, X_, YAA, YAB, YBB, YA, YB, Y_, RAA, RAB, RBB, RA, RB, NM };
+    vvs_real Ti[3], To[4], m[NM], N[64], h[9];
+    vvs_real Hn[3][3];
     int32_t i, j, k;
     vvs_err e;
     if (n < 4)
         return VVS_ERR_TOO_FEW_POINTS;
-    if ((e = image_norm(pts, n, cam, Ti)) != VVS_OK)
+    if ((e = normalisations(pts, n, Q, c, cam, Ti, To)) != VVS_OK)
         return e;
+    memset(m, 0, sizeof m);
     for (i = 0; i < n; i++) {
-        vvs_real a, b;
-        plane_point(&pts[i], Q, c, &a, &b);
-        ma += a;
-        mb += b;
-    }
-    ma /= (vvs_real)n;
-    mb /= (vvs_real)n;
-    for (i = 0; i < n; i++) {
-        vvs_real a, b;
-        plane_point(&pts[i], Q, c, &a, &b);
-        d += vvs__sqrt(vvs__sq(a - ma) + vvs__sq(b - mb));
-    }
-    d /= (vvs_real)n;
-    if (!(d > VVS_R(0.0)))
-        return VVS_ERR_DEGENERATE;
-    To[0] = ma;
-    To[1] = mb;
-    To[2] = VVS_R(1.4142135623730951) / d;
-    memset(a9, 0, sizeof a9);
-    memset(h, 0, sizeof h);
-    for (i = 0; i < n; i++) {
-        vvs_real a, b, x, y, r0[8], r1[8];
+        vvs_real a, b, x, y, r;
         plane_point(&pts[i], Q, c, &a, &b);
         (void)image_point(cam, &pts[i], &x, &y);
-        a = (a - To[0]) * To[2];
-        b = (b - To[1]) * To[2];
+        a = (a - To[0]) * To[3];
+        b = (b - To[1]) * To[3];
         x = (x - Ti[0]) * Ti[2];
         y = (y - Ti[1]) * Ti[2];
-        r0[0] = a; r0[1] = b; r0[2] = VVS_R(1.0);
-        r0[3] = r0[4] = r0[5] = VVS_R(0.0);
-        r0[6] = -x * a; r0[7] = -x * b;
-        r1[0] = r1[1] = r1[2] = VVS_R(0.0);
-        r1[3] = a; r1[4] = b; r1[5] = VVS_R(1.0);
-        r1[6] = -y * a; r1[7] = -y * b;
-        for (j = 0; j < 8; j++) {
-            for (k = j; k < 8; k++)
-                a9[j * 8 + k] += r0[j] * r0[k] + r1[j] * r1[k];
-            h[j] += r0[j] * x + r1[j] * y;
-        }
+        r = x * x + y * y;
+        m[AA] += a * a;
+        m[AB] += a * b;
+        m[BB] += b * b;
+        m[A_] += a;
+        m[B_] += b;
+        m[XAA] += x * a * a;
+        m[XAB] += x * a * b;
+        m[XBB] += x * b * b;
+        m[XA] += x * a;
+        m[XB] += x * b;
+        m[X_] += x;
+        m[YAA] += y * a * a;
+        m[YAB] += y * a * b;
+        m[YBB] += y * b * b;
+        m[YA] += y * a;
+        m[YB] += y * b;
+        m[Y_] += y;
+        m[RAA] += r * a * a;
+        m[RAB] += r * a * b;
+        m[RBB] += r * b * b;
+        m[RA] += r * a;
+        m[RB] += r * b;
     }
-    /* h33 = 1: in normalised coordinates the plane's centroid maps near
-     * the image centroid, so h33 dominates and the 8x8 solve is well posed
-     * (cheaper than the 9x9 eigenvector, same minimum after VVS) */
-    for (j = 0; j < 8; j++)
-        for (k = 0; k < j; k++)
-            a9[j * 8 + k] = a9[k * 8 + j];
-    if (vvs__chol(8, a9, 8) != VVS_OK)
-        return VVS_ERR_DEGENERATE;
-    vvs__chol_solve(8, a9, 8, h);
+    memset(N, 0, sizeof N);
+    {
+        /* sum P P^T in both diagonal blocks */
+        const vvs_real pp[3][3] = {{m[AA], m[AB], m[A_]}, {m[AB], m[BB], m[B_]}, {m[A_], m[B_], (vvs_real)n}};
+        /* sum x P q^T, sum y P q^T (P rows, q columns) */
+        const vvs_real xp[3][2] = {{m[XAA], m[XAB]}, {m[XAB], m[XBB]}, {m[XA], m[XB]}};
+        const vvs_real yp[3][2] = {{m[YAA], m[YAB]}, {m[YAB], m[YBB]}, {m[YA], m[YB]}};
+        for (j = 0; j < 3; j++) {
+            for (k = 0; k < 3; k++)
+                N[j * 8 + k] = N[(j + 3) * 8 + (k + 3)] = pp[j][k];
+            for (k = 0; k < 2; k++) {
+                N[j * 8 + 6 + k] = -xp[j][k];
+                N[(j + 3) * 8 + 6 + k] = -yp[j][k];
+            }
+        }
+        N[6 * 8 + 6] = m[RAA];
+        N[6 * 8 + 7] = m[RAB];
+        N[7 * 8 + 7] = m[RBB];
+        h[0] = m[XA];
+        h[1] = m[XB];
+        h[2] = m[X_];
+        h[3] = m[YA];
+        h[4] = m[YB];
+        h[5] = m[Y_];
+        h[6] = -m[RA];
+        h[7] = -m[RB];
+    }
+    if ((e = solve_normal(8, N, h)) != VVS_OK)
+        return e;
     h[8] = VVS_R(1.0);
     for (j = 0; j < 3; j++)
         for (k = 0; k < 3; k++)
             Hn[j][k] = h[j * 3 + k];
-    /* H = Ti^-1 Hn To */
-    memset(A, 0, sizeof A);
-    A[0][0] = A[1][1] = VVS_R(1.0) / Ti[2];
-    A[0][2] = Ti[0];
-    A[1][2] = Ti[1];
-    A[2][2] = VVS_R(1.0);
-    memset(B, 0, sizeof B);
-    B[0][0] = B[1][1] = To[2];
-    B[0][2] = -To[2] * To[0];
-    B[1][2] = -To[2] * To[1];
-    B[2][2] = VVS_R(1.0);
     {
-        vvs_real t[3][3], nrm = VVS_R(0.0);
-        for (j = 0; j < 3; j++)
+        /* H = Ti^-1 Hn To, To = [s 0 -s ma; 0 s -s mb; 0 0 1], then |H| = 1 */
+        vvs_real t[3][3], nrm = VVS_R(0.0), so = To[3];
+        for (k = 0; k < 3; k++) {
+            t[0][k] = Hn[0][k] / Ti[2] + Ti[0] * Hn[2][k];
+            t[1][k] = Hn[1][k] / Ti[2] + Ti[1] * Hn[2][k];
+            t[2][k] = Hn[2][k];
+        }
+        for (j = 0; j < 3; j++) {
+            H[j][0] = t[j][0] * so;
+            H[j][1] = t[j][1] * so;
+            H[j][2] = t[j][2] - so * (t[j][0] * To[0] + t[j][1] * To[1]);
             for (k = 0; k < 3; k++)
-                t[j][k] = A[j][0] * Hn[0][k] + A[j][1] * Hn[1][k] + A[j][2] * Hn[2][k];
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++) {
-                H[j][k] = t[j][0] * B[0][k] + t[j][1] * B[1][k] + t[j][2] * B[2][k];
                 nrm += H[j][k] * H[j][k];
-            }
+        }
         nrm = vvs__sqrt(nrm);
         if (!(nrm > VVS_R(0.0)) || !vvs__finite(nrm))
             return VVS_ERR_DEGENERATE;
@@ -203,62 +267,91 @@ vvs_err vvs__homography(const vvs_point *pts, int32_t n, const vvs_mat3 *Q, cons
 
 vvs_err vvs__dlt(const vvs_point *pts, int32_t n, const vvs_camera *cam, vvs_real P[3][4])
 {
-    vvs_real Ti[3], m[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, s = VVS_R(0.0);
-    vvs_real a12[144], p[12], Pn[3][4];
+    /* Rows with p34 = 1, P = (X, Y, Z, 1), q = (X, Y, Z):
+     *   [P 0 -x q] p = x,   [0 P -y q] p = y
+     * (p34 is the depth of the centroid, in front of the camera).  The
+     * normal matrix from moments: sum P P^T, sum x P q^T, sum y P q^T,
+     * sum r q q^T (r = x^2 + y^2): 38 sums per point, not 132 products. */
+    vvs_real Ti[3], To[4], PP[4][4], XP[4][3], YP[4][3], RQ[3][3], XS[4], YS[4], RS[3];
+    vvs_real N[121], p[12], Pn[3][4];
     int32_t i, j, k;
     vvs_err e;
     if (n < 6)
         return VVS_ERR_TOO_FEW_POINTS;
-    if ((e = image_norm(pts, n, cam, Ti)) != VVS_OK)
+    if ((e = normalisations(pts, n, NULL, NULL, cam, Ti, To)) != VVS_OK)
         return e;
+    memset(PP, 0, sizeof PP);
+    memset(XP, 0, sizeof XP);
+    memset(YP, 0, sizeof YP);
+    memset(RQ, 0, sizeof RQ);
+    memset(XS, 0, sizeof XS);
+    memset(YS, 0, sizeof YS);
+    memset(RS, 0, sizeof RS);
     for (i = 0; i < n; i++) {
-        m[0] += pts[i].obj.x;
-        m[1] += pts[i].obj.y;
-        m[2] += pts[i].obj.z;
-    }
-    for (k = 0; k < 3; k++)
-        m[k] /= (vvs_real)n;
-    for (i = 0; i < n; i++)
-        s += vvs__sqrt(vvs__sq(pts[i].obj.x - m[0]) + vvs__sq(pts[i].obj.y - m[1]) +
-                       vvs__sq(pts[i].obj.z - m[2]));
-    s /= (vvs_real)n;
-    if (!(s > VVS_R(0.0)))
-        return VVS_ERR_DEGENERATE;
-    s = VVS_R(1.7320508075688772) / s;
-    memset(a12, 0, sizeof a12);
-    memset(p, 0, sizeof p);
-    for (i = 0; i < n; i++) {
-        vvs_real X = (pts[i].obj.x - m[0]) * s, Y = (pts[i].obj.y - m[1]) * s;
-        vvs_real Z = (pts[i].obj.z - m[2]) * s, x, y, r0[11], r1[11];
+        vvs_real q[4], x, y, r;
+        q[0] = (pts[i].obj.x - To[0]) * To[3];
+        q[1] = (pts[i].obj.y - To[1]) * To[3];
+        q[2] = (pts[i].obj.z - To[2]) * To[3];
+        q[3] = VVS_R(1.0);
         (void)image_point(cam, &pts[i], &x, &y);
         x = (x - Ti[0]) * Ti[2];
         y = (y - Ti[1]) * Ti[2];
-        r0[0] = X; r0[1] = Y; r0[2] = Z; r0[3] = VVS_R(1.0);
-        r0[4] = r0[5] = r0[6] = r0[7] = VVS_R(0.0);
-        r0[8] = -x * X; r0[9] = -x * Y; r0[10] = -x * Z;
-        r1[0] = r1[1] = r1[2] = r1[3] = VVS_R(0.0);
-        r1[4] = X; r1[5] = Y; r1[6] = Z; r1[7] = VVS_R(1.0);
-        r1[8] = -y * X; r1[9] = -y * Y; r1[10] = -y * Z;
-        for (j = 0; j < 11; j++) {
-            for (k = j; k < 11; k++)
-                a12[j * 11 + k] += r0[j] * r0[k] + r1[j] * r1[k];
-            p[j] += r0[j] * x + r1[j] * y;
+        r = x * x + y * y;
+        for (j = 0; j < 3; j++) {
+            for (k = j; k < 3; k++) {
+                vvs_real qq = q[j] * q[k];
+                PP[j][k] += qq;
+                XP[j][k] += x * qq;
+                YP[j][k] += y * qq;
+                RQ[j][k] += r * qq;
+            }
+            PP[j][3] += q[j];
+            XS[j] += x * q[j];
+            YS[j] += y * q[j];
+            RS[j] += r * q[j];
         }
+        XS[3] += x;
+        YS[3] += y;
     }
-    /* p34 = 1: the depth of the centroid, which is in front of the camera */
-    for (j = 0; j < 11; j++)
-        for (k = 0; k < j; k++)
-            a12[j * 11 + k] = a12[k * 11 + j];
-    if (vvs__chol(11, a12, 11) != VVS_OK)
-        return VVS_ERR_DEGENERATE;
-    vvs__chol_solve(11, a12, 11, p);
+    /* symmetric completions; the P = 1 row of x P q^T is sum x q */
+    for (j = 0; j < 3; j++)
+        for (k = 0; k < j; k++) {
+            PP[j][k] = PP[k][j];
+            XP[j][k] = XP[k][j];
+            YP[j][k] = YP[k][j];
+            RQ[j][k] = RQ[k][j];
+        }
+    PP[3][3] = (vvs_real)n;
+    for (k = 0; k < 3; k++) {
+        PP[3][k] = PP[k][3];
+        XP[3][k] = XS[k];
+        YP[3][k] = YS[k];
+    }
+    memset(N, 0, sizeof N);
+    for (j = 0; j < 4; j++) {
+        for (k = 0; k < 4; k++)
+            N[j * 11 + k] = N[(j + 4) * 11 + (k + 4)] = PP[j][k];
+        for (k = 0; k < 3; k++) {
+            N[j * 11 + 8 + k] = -XP[j][k];
+            N[(j + 4) * 11 + 8 + k] = -YP[j][k];
+        }
+        p[j] = XS[j];
+        p[4 + j] = YS[j];
+    }
+    for (j = 0; j < 3; j++) {
+        for (k = 0; k < 3; k++)
+            N[(8 + j) * 11 + 8 + k] = RQ[j][k];
+        p[8 + j] = -RS[j];
+    }
+    if ((e = solve_normal(11, N, p)) != VVS_OK)
+        return e;
     p[11] = VVS_R(1.0);
     for (j = 0; j < 3; j++)
         for (k = 0; k < 4; k++)
             Pn[j][k] = p[j * 4 + k];
     /* P = Ti^-1 Pn To, To = [s I, -s m; 0 1] */
     {
-        vvs_real t[3][4], nrm = VVS_R(0.0);
+        vvs_real t[3][4], nrm = VVS_R(0.0), so = To[3];
         for (k = 0; k < 4; k++) {
             t[0][k] = Pn[0][k] / Ti[2] + Ti[0] * Pn[2][k];
             t[1][k] = Pn[1][k] / Ti[2] + Ti[1] * Pn[2][k];
@@ -266,8 +359,8 @@ vvs_err vvs__dlt(const vvs_point *pts, int32_t n, const vvs_camera *cam, vvs_rea
         }
         for (j = 0; j < 3; j++) {
             for (k = 0; k < 3; k++)
-                P[j][k] = t[j][k] * s;
-            P[j][3] = t[j][3] - s * (t[j][0] * m[0] + t[j][1] * m[1] + t[j][2] * m[2]);
+                P[j][k] = t[j][k] * so;
+            P[j][3] = t[j][3] - so * (t[j][0] * To[0] + t[j][1] * To[1] + t[j][2] * To[2]);
             for (k = 0; k < 4; k++)
                 nrm += P[j][k] * P[j][k];
         }

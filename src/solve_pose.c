@@ -90,9 +90,13 @@ vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_
     return VVS_OK;
 }
 
-/* The second planar minimum only sets the ambiguity ratio, so it gets a
- * small budget; it is solved fully only if it beats the first. */
-#define ALT_BUDGET 4
+/* The second planar minimum mostly only sets the ambiguity ratio, so it
+ * first gets ALT_BUDGET iterations.  If its RMS is then within a factor
+ * 1 / ALT_EXACT of the first's (it may be the better minimum, or the pose
+ * may be ambiguous) it is solved to convergence and the ratio is exact;
+ * otherwise the reported ratio (<= ALT_EXACT) uses its unconverged RMS. */
+#define ALT_BUDGET 2
+#define ALT_EXACT VVS_R(0.5)
 
 vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
                           const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
@@ -133,8 +137,9 @@ vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n
             ob.max_iter = ALT_BUDGET;
         ob.budget_ok = 1;
         ec[1] = pose_solve(cam, pts, n, &ob, &cand[1], &r[1]);
-        if (ec[1] == VVS_OK && (ec[0] != VVS_OK || r[1].err.rms_px < r[0].err.rms_px)) {
-            /* the second start is the better minimum: finish it */
+        if (ec[1] == VVS_OK && (ec[0] != VVS_OK || r[0].err.rms_px > ALT_EXACT * r[1].err.rms_px) &&
+            r[1].termination == VVS_TERM_MAX_ITER) {
+            /* it may be the better minimum, or close to it: finish it */
             ec[1] = pose_solve(cam, pts, n, opts, &cand[1], &r[1]);
             if (ec[1] == VVS_OK && (ec[0] != VVS_OK || r[1].err.rms_px < r[0].err.rms_px))
                 ib = 1;

@@ -36,8 +36,12 @@ vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vv
                       vvs_pose *alt, int32_t *planar);
 
 /* Pose with no guess: vvs_pose_init, then VVS from each candidate; keeps the
- * best.  *ambiguity (may be NULL) receives RMS(best) / RMS(second) for
- * planar targets (near 1: the two minima cannot be told apart), 0 otherwise. */
+ * best.  n >= 4 for planar targets, n >= 6 for non-planar ones.
+ * *ambiguity (may be NULL) receives RMS(best) / RMS(second) for planar
+ * targets: near 1 the two mirror minima fit alike and the pose is not to be
+ * trusted; 0 when both starts reached the same minimum (or a non-planar
+ * target).  The second minimum is refined fully whenever the ratio exceeds
+ * 0.5; below that it had 2 iterations and the ratio is a lower estimate. */
 vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
                           const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
                           vvs_real *ambiguity);
