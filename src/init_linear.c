@@ -490,13 +490,28 @@ static int all_in_front(const vvs_pose *pose, const vvs_point *pts, int32_t n)
     return 1;
 }
 
+/* Moves the camera back along its axis until every point is in front. */
+static void push_in_front(vvs_pose *pose, const vvs_point *pts, int32_t n)
+{
+    vvs_real zmin = VVS__REAL_MAX, zmax = -VVS__REAL_MAX;
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        vvs_vec3 Xc;
+        vvs_pose_apply(pose, &pts[i].obj, &Xc);
+        zmin = vvs__min(zmin, Xc.z);
+        zmax = vvs__max(zmax, Xc.z);
+    }
+    if (zmin <= VVS_R(0.1) * zmax)
+        pose->t.z += VVS_R(0.1) * vvs__fabs(zmax) - zmin + VVS__TINY;
+}
+
 vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vvs_pose *pose,
                       vvs_pose *alt, int32_t *planar)
 {
     vvs_mat3 Q;
     vvs_vec3 c;
     vvs_pose out, out2;
-    int32_t pl;
+    int32_t pl, approx;
     vvs_err e;
     if (!pose)
         return VVS_ERR_INVALID;
@@ -504,6 +519,12 @@ vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vv
         return e;
     if ((e = vvs__object_frame(pts, n, &Q, &c, &pl)) != VVS_OK)
         return e;
+    /* 4 or 5 points off a plane are too few for the DLT: start from their
+     * best-fit plane, as for a planar target (both candidates), and let
+     * VVS take the points off it */
+    approx = !pl && n < 6;
+    if (approx)
+        pl = 1;
     if (pl) {
         vvs_real H[3][3];
         vvs_pose pp, pf;
@@ -516,13 +537,16 @@ vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vv
         plane_to_object(&pf, &Q, &c, &out2);
     } else {
         vvs_real P[3][4];
-        if (n < 6)
-            return VVS_ERR_TOO_FEW_POINTS;
         if ((e = vvs__dlt(pts, n, cam, P)) != VVS_OK)
             return e;
         if ((e = pose_from_dlt(P, &out)) != VVS_OK)
             return e;
         out2 = out;
+    }
+    if (approx) {
+        /* the points off the fitted plane may land behind the camera */
+        push_in_front(&out, pts, n);
+        push_in_front(&out2, pts, n);
     }
     if (!all_in_front(&out, pts, n))
         return VVS_ERR_BEHIND_CAMERA;

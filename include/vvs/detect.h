@@ -74,6 +74,7 @@ typedef struct vvs__cb_cand {
     int32_t pol;         /* +1: sector from dir 0 to dir 1 is bright; -1 dark */
     int32_t link[4];     /* neighbour along dir k, -1 if none */
     int32_t back[4];     /* the neighbour's half-line pointing back */
+    vvs_real l2[4];      /* squared distance to it, pixels^2 */
     int32_t gi, gj;      /* lattice coordinates in the component */
     int32_t off, comp;   /* lattice rotation of dir 0, component id */
 } vvs__cb_cand;
@@ -87,7 +88,8 @@ typedef struct vvs__cb_cand {
 #define VVS_CHESSBOARD_WORK_LEN(width, rows, cols)                                               \
     ((VVS__CB_RESP_ROWS * (size_t)(width) * sizeof(int32_t) +                                  \
       VVS_CHESSBOARD_MAX_CAND(rows, cols) * (sizeof(vvs__cb_cand) + sizeof(int32_t)) +         \
-      (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 4 * sizeof(vvs_real) +               \
+      (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 2 * ((size_t)(width) / 2 + 2) +       \
+      6 * sizeof(vvs_real) +                                                                     \
       sizeof(vvs_real) - 1) / sizeof(vvs_real))
 
 /* Options.  A zeroed struct means all defaults. */

@@ -29,14 +29,16 @@ vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
 
 /* Linear initial pose with no guess: homography decomposition for planar
- * targets (n >= 4), DLT for non-planar ones (n >= 6), on pixels undistorted
+ * targets (n >= 4) and for 4-5 non-coplanar points (on their best-fit
+ * plane: approximate), DLT for 6+ non-planar points, on pixels undistorted
  * by cam.  For a planar target *alt receives the other minimum of the planar
  * ambiguity (may be NULL).  *planar (may be NULL) says which method ran. */
 vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vvs_pose *pose,
                       vvs_pose *alt, int32_t *planar);
 
 /* Pose with no guess: vvs_pose_init, then VVS from each candidate; keeps the
- * best.  n >= 4 for planar targets, n >= 6 for non-planar ones.
+ * best.  n >= 4 (4 or 5 non-coplanar points start from their best-fit
+ * plane, like a planar target).
  * *ambiguity (may be NULL) receives RMS(best) / RMS(second) for planar
  * targets: near 1 the two mirror minima fit alike and the pose is not to be
  * trusted; 0 when both starts reached the same minimum (or a non-planar

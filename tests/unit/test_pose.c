@@ -108,6 +108,44 @@ static void test_estimate_no_guess(void **state)
     }
 }
 
+/* 4 and 5 non-coplanar points: too few for the DLT, initialised from their
+ * best-fit plane.  Four points can have several minima: at least 90 % of
+ * the cases must reach the truth, and a wrong minimum must show in its RMS. */
+static void test_estimate_few_points_3d(void **state)
+{
+    vvs_camera cam;
+    vvs_vec3 rig[192], sub[5];
+    vvs_point pts[5];
+    vvs_pose truth, p;
+    vvs_report rep;
+    vvs_real amb;
+    synth_rng rng;
+    vvs_vec3 c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
+    int32_t n, k, i, m, ok = 0, total = 0;
+    (void)state;
+    tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
+    synth_seed(&rng, 3);
+    n = synth_rig(0.015, rig, 192);
+    for (k = 0; k < 40; k++) {
+        synth_look_at(&c, 0.6, 20.0 + 0.6 * k, 200.0 + 3.0 * k, 7.0 * k, &truth);
+        for (i = 0; i < 5; i++)
+            sub[i] = rig[(37 * i + 11 * k) % n];
+        for (m = 4; m <= 5; m++) {
+            vvs_real ang, dist;
+            assert_int_equal(synth_observe(&cam, &truth, sub, m, 0.5, &rng, pts), VVS_OK);
+            assert_int_equal(vvs_pose_estimate(&cam, pts, m, NULL, &p, &rep, &amb), VVS_OK);
+            vvs_pose_distance(&p, &truth, &ang, &dist);
+            total++;
+            if (ang < VVS_R(0.17) && dist < VVS_R(0.1))
+                ok++;
+            else
+                assert_true(rep.err.rms_px > VVS_R(2.0)); /* a wrong minimum fits badly */
+        }
+    }
+    print_message("4-5 non-coplanar points: %d of %d at the truth\n", ok, total);
+    assert_true(ok * 10 >= total * 9);
+}
+
 /* The paper's law V = -lambda H^+ e with a fixed gain also converges. */
 static void test_gain_law(void **state)
 {
@@ -369,6 +407,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_truth_all_models),
         cmocka_unit_test(test_estimate_no_guess),
+        cmocka_unit_test(test_estimate_few_points_3d),
         cmocka_unit_test(test_gain_law),
         cmocka_unit_test(test_calib_single_rig),
         cmocka_unit_test(test_fix_and_tie),
