@@ -19,7 +19,6 @@ typedef vvs__cb_cand cand;
 #define LINK_LATERAL VVS_R(1.5)  /* pixels added to it */
 #define EDGE_FRAC VVS_R(0.30)    /* edge test: fraction of the corner contrast */
 #define LEVEL_RATIO VVS_R(2.0)   /* largest contrast ratio of linked corners */
-#define LEVEL_FRAC VVS_R(0.5)    /* largest level difference / contrast */
 #define REFINE_MAX_ITER 12
 #define REFINE_MAX_WIN 8
 #define REFINE_MAX_MOVE VVS_R(2.0) /* pixels from the candidate */
@@ -516,17 +515,20 @@ static int32_t sector(const cand *c, int32_t k) { return (k & 1) ? -c->pol : c->
 static int edge_test(const det *d, const cand *a, const cand *b, int32_t k)
 {
     vvs_real dx = b->x - a->x, dy = b->y - a->y, L = vvs__sqrt(dx * dx + dy * dy);
-    vvs_real nx, ny, hh, need;
+    vvs_real nx, ny, need;
     int32_t i, sgn = sector(a, k);
     static const vvs_real ts[3] = {VVS_R(0.3), VVS_R(0.5), VVS_R(0.7)};
     nx = -dy / L;
     ny = dx / L;
-    hh = VVS_R(0.2) * L;
-    hh = hh < VVS_R(1.5) ? VVS_R(1.5) : (hh > VVS_R(3.0) ? VVS_R(3.0) : hh);
     need = EDGE_FRAC * vvs__min(a->hi - a->lo, b->hi - b->lo);
     for (i = 0; i < 3; i++) {
+        /* side offset: a fifth of the distance to the nearer corner, so the
+         * samples stay inside acute sectors; 1 to 3 px */
+        vvs_real hh = VVS_R(0.2) * L * (ts[i] < VVS_R(0.5) ? ts[i] : VVS_R(1.0) - ts[i]) * VVS_R(2.0);
         vvs_real px = a->x + ts[i] * dx, py = a->y + ts[i] * dy;
-        vvs_real ip = dm_bilinear(&d->v, px + hh * nx, py + hh * ny);
+        vvs_real ip;
+        hh = hh < VVS_R(1.0) ? VVS_R(1.0) : (hh > VVS_R(3.0) ? VVS_R(3.0) : hh);
+        ip = dm_bilinear(&d->v, px + hh * nx, py + hh * ny);
         vvs_real im = dm_bilinear(&d->v, px - hh * nx, py - hh * ny);
         if ((ip - im) * (vvs_real)sgn < need)
             return 0;
@@ -540,13 +542,16 @@ static int along_ok(vvs_real ex, vvs_real ey, vvs_real dx, vvs_real dy)
     return along > VVS_R(0.0) && lat <= LINK_SLOPE * along + LINK_LATERAL;
 }
 
-/* Neighbouring corners see the same two squares' colours: similar dark and
- * bright levels (lighting varies slowly across one square). */
+/* Neighbouring corners see the same squares: similar contrast (lighting
+ * varies slowly across one square) and overlapping grey-level ranges.  The
+ * levels themselves may differ: under blur the ring of an acute corner
+ * sees a lighter dark (or darker bright) sector, alternately from one
+ * corner to the next. */
 static int levels_match(const cand *a, const cand *b)
 {
-    vvs_real ca = a->hi - a->lo, cb = b->hi - b->lo, cm = vvs__max(ca, cb);
+    vvs_real ca = a->hi - a->lo, cb = b->hi - b->lo;
     return ca < LEVEL_RATIO * cb && cb < LEVEL_RATIO * ca &&
-           vvs__fabs(a->lo - b->lo) < LEVEL_FRAC * cm && vvs__fabs(a->hi - b->hi) < LEVEL_FRAC * cm;
+           vvs__min(a->hi, b->hi) > vvs__max(a->lo, b->lo) - VVS_R(0.25) * vvs__max(ca, cb);
 }
 
 /* The half-line of c closest to the direction (dx, dy). */
@@ -744,8 +749,9 @@ static int colour_ok(const det *d, int32_t r, int32_t A, int32_t B)
 /* Sub-pixel corner near (*x, *y) with half window hw. */
 static int refine_corner(const det *d, int32_t hw, vvs_real *x, vvs_real *y)
 {
-    int32_t gx[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
-    int32_t gy[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
+    /* Scharr gradients of 8-bit pixels: |g| <= 16 * 255, fits int16 */
+    int16_t gx[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
+    int16_t gy[(2 * REFINE_MAX_WIN + 3) * (2 * REFINE_MAX_WIN + 3)];
     int32_t ix = (int32_t)dm_floor(*x + VVS_R(0.5)), iy = (int32_t)dm_floor(*y + VVS_R(0.5));
     int32_t R = hw + 1, n = 2 * R + 1, u, v, it;
     vvs_real qx = *x - (vvs_real)ix, qy = *y - (vvs_real)iy, inv = VVS_R(1.0) / (vvs_real)(hw * hw);
@@ -761,8 +767,8 @@ static int refine_corner(const det *d, int32_t hw, vvs_real *x, vvs_real *y)
             int32_t e = dm_px(m, X - 1, Y + 1) - dm_px(m, X - 1, Y - 1);
             int32_t f = dm_px(m, X, Y + 1) - dm_px(m, X, Y - 1);
             int32_t g = dm_px(m, X + 1, Y + 1) - dm_px(m, X + 1, Y - 1);
-            gx[(v + R) * n + (u + R)] = 3 * a + 10 * b + 3 * c;
-            gy[(v + R) * n + (u + R)] = 3 * e + 10 * f + 3 * g;
+            gx[(v + R) * n + (u + R)] = (int16_t)(3 * a + 10 * b + 3 * c);
+            gy[(v + R) * n + (u + R)] = (int16_t)(3 * e + 10 * f + 3 * g);
         }
     for (it = 0; it < REFINE_MAX_ITER; it++) {
         vvs_real a11 = VVS_R(0.0), a12 = VVS_R(0.0), a22 = VVS_R(0.0), b1 = VVS_R(0.0),

@@ -44,12 +44,25 @@ vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
     return pose_solve(cam, pts, n, opts, pose, rep);
 }
 
+/* One-image calibration.  The paper's fixed-gain law runs as it is.  The
+ * damped law starts by continuation, as the paper's experiments did (a
+ * distortion-free fit first): the pose alone under the initial intrinsics,
+ * then pose and px py u0 v0, then everything free.  From a far start the
+ * full 6 + l problem crawls along curved valleys; the smaller problems do
+ * not, and from a good start each stage ends in a couple of iterations.
+ * A stage that fails only means the next one starts from where it was. */
 vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
 {
     vvs_real work[SINGLE_WORK_LEN];
     vvs__fmap fm;
     vvs_view view;
+    vvs_solve_opts o;
+    vvs_camera c;
+    vvs_pose p;
+    vvs_report r;
+    int32_t spent = 0, staged = 0;
+    vvs_real initial = VVS_R(0.0);
     vvs_err e;
     if (rep)
         memset(rep, 0, sizeof *rep);
@@ -60,7 +73,56 @@ vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
         return e;
     view.pts = pts;
     view.n = n;
-    return vvs__engine(cam, &fm, &view, 1, pose, opts, work, SINGLE_WORK_LEN, rep, NULL);
+    if (opts)
+        o = *opts;
+    else
+        memset(&o, 0, sizeof o);
+    c = *cam;
+    p = *pose;
+    if (o.step == VVS_STEP_LM && fm.nf > 0) {
+        vvs_solve_opts os = o;
+        vvs__fmap fs;
+        uint32_t dist = 0u;
+        int32_t i, np = vvs_model_nparams(c.model);
+        vvs_camera cs = c;
+        vvs_pose ps = p;
+        os.budget_ok = 1;
+        /* stage 1: the pose alone */
+        memset(&fs, 0, sizeof fs);
+        e = vvs__engine(&cs, &fs, &view, 1, &ps, &os, work, SINGLE_WORK_LEN, &r, NULL);
+        if (r.initial_mean_px > VVS_R(0.0)) {
+            staged = 1;
+            initial = r.initial_mean_px;
+        }
+        spent += r.iterations;
+        if (e == VVS_OK)
+            p = ps;
+        /* stage 2: with px py u0 v0 (distortion held) */
+        for (i = 4; i < np; i++)
+            dist |= 1u << i;
+        if (np > 4 && (o.fix & dist) != dist &&
+            vvs__fmap_build(&c, o.fix | dist, o.tie_aspect, &fs) == VVS_OK && fs.nf > 0) {
+            cs = c;
+            ps = p;
+            e = vvs__engine(&cs, &fs, &view, 1, &ps, &os, work, SINGLE_WORK_LEN, &r, NULL);
+            spent += r.iterations;
+            if (e == VVS_OK) {
+                c = cs;
+                p = ps;
+            }
+        }
+    }
+    e = vvs__engine(&c, &fm, &view, 1, &p, &o, work, SINGLE_WORK_LEN, rep, NULL);
+    if (rep) {
+        rep->iterations += spent;
+        if (staged)
+            rep->initial_mean_px = initial; /* at the caller's start */
+    }
+    if (e != VVS_OK)
+        return e;
+    *cam = c;
+    *pose = p;
+    return VVS_OK;
 }
 
 vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,

@@ -23,12 +23,14 @@
 
 #ifdef VVS_USE_FLOAT
 #define TOL_DEFAULT 1e-6f  /* px^2, change of E */
-#define RTOL 1e-5f         /* relative change of E */
+#define RTOL 1e-5f         /* relative change of E (pose) */
+#define RTOL_CALIB 1e-6f   /* ... with intrinsics: flatter valleys */
 #define EABS 1e-9f         /* px^2: E at the rounding floor */
 #define COND_MAX 1e6f      /* scaled condition beyond which sigma is noise */
 #else
 #define TOL_DEFAULT 1e-8
 #define RTOL 1e-10
+#define RTOL_CALIB 1e-13
 #define EABS 1e-26
 #define COND_MAX 1e13
 #endif
@@ -399,7 +401,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
 {
     vvs_solve_opts o;
     vvs_camera cur, trial;
-    vvs_real ssr, ssr_t, mu, nu = VVS_R(2.0), gain, tol, E, E0;
+    vvs_real ssr, ssr_t, mu, nu = VVS_R(2.0), gain, tol, rtol, E, E0;
     vvs_real dxi[VVS_CAM_MAX_PARAMS];
     int32_t nf = fm->nf, N = 0, v, it = 0, b = 0;
     vvs_term term = VVS_TERM_NONE;
@@ -418,6 +420,10 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
     if (o.max_iter == 0)
         o.max_iter = VVS_DEFAULT_MAX_ITER;
     gain = o.gain > VVS_R(0.0) ? o.gain : (o.step == VVS_STEP_GAIN ? VVS_R(0.5) : VVS_R(1.0));
+    /* with intrinsics the cost is flat along correlated directions (k1-k2-k3,
+     * f-tz): a relative decrease of E says less about the parameters there,
+     * so the relative tolerance is tighter */
+    rtol = nf > 0 ? RTOL_CALIB : RTOL;
     tol = o.tol > VVS_R(0.0) ? o.tol : TOL_DEFAULT;
     if (work_len < vvs__engine_work_len(nv, nf))
         return VVS_ERR_CAPACITY;
@@ -463,7 +469,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
         }
         apply_intrinsics(&cur, fm, dxi, &trial);
         if (o.step == VVS_STEP_LM &&
-            ((pred < tol * (vvs_real)N && pred <= RTOL * ssr) || hmax <= VVS_EPS * vvs__sqrt(ssr + VVS__TINY))) {
+            ((pred < tol * (vvs_real)N && pred <= rtol * ssr) || hmax <= VVS_EPS * vvs__sqrt(ssr + VVS__TINY))) {
             /* The model predicts a last, negligible decrease: take the
              * step, check it with a residual-only pass (no Jacobian) and
              * stop.  The covariance keeps the Jacobian of the point before,
@@ -509,7 +515,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
             if (mu < VVS_R(1e-12))
                 mu = VVS_R(1e-12);
             nu = VVS_R(2.0);
-            if ((E - Et < tol && E - Et <= RTOL * Et) || Et <= EABS)
+            if ((E - Et < tol && E - Et <= rtol * Et) || Et <= EABS)
                 term = VVS_TERM_CONVERGED;
             E = Et;
         } else {
