@@ -38,7 +38,7 @@ SANFLAGS :=
 endif
 CPPFLAGS += $(VVS_CFLAGS) -MMD -MP
 CFLAGS ?= $(OPT)
-CFLAGS += -std=c99 $(WARN) $(SANFLAGS) -ffp-contract=off
+CFLAGS += -std=c99 $(WARN) $(SANFLAGS) -ffp-contract=off -fno-math-errno
 CXXFLAGS ?= $(OPT)
 CXXFLAGS += -std=c++17 -Wall -Wextra -Wshadow $(if $(filter 1,$(WERROR)),-Werror) $(SANFLAGS) -ffp-contract=off
 LDFLAGS += $(SANFLAGS)
