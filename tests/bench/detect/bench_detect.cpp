@@ -11,7 +11,7 @@
 // sigma 0.7 px (the unit test's sweep).  For each detector: detection rate,
 // boards ordered as the target model says (OpenCV has no fixed origin: its
 // boards are counted "ordered up to the half turn"), corner error RMS / max
-// against the renderer's truth, wall time per frame (best of 3).  Under
+// against the renderer's truth, wall time per frame (vvs: best of 3).  Under
 // valgrind --tool=callgrind --collect-atstart=no only the detector calls are
 // counted (CALLGRIND_TOGGLE_COLLECT), so the instruction totals compare the
 // two detectors alone; `make bench-detect` runs both and prints the ratio.
@@ -178,14 +178,14 @@ void run_vvs(const std::vector<Frame> &fr, Stats &st, bool timing)
     }
 }
 
-void run_opencv(const std::vector<Frame> &fr, Stats &st, bool timing)
+void run_opencv(const std::vector<Frame> &fr, Stats &st)
 {
     for (const Frame &f : fr) {
         cv::Mat im(H, W, CV_8UC1, const_cast<uint8_t *>(f.img.data()));
         std::vector<cv::Point2f> c;
         bool ok = false;
         double best = 1e30;
-        for (int rep = 0; rep < (timing ? 3 : 1); rep++) {
+        for (int rep = 0; rep < 1; rep++) { // one run: OpenCV takes up to seconds per frame
             c.clear();
             auto t0 = std::chrono::steady_clock::now();
             CALLGRIND_TOGGLE_COLLECT;
@@ -253,7 +253,7 @@ int main(int argc, char **argv)
     }
     if (only.empty() || only == "opencv") {
         Stats s;
-        run_opencv(fr, s, timing);
+        run_opencv(fr, s);
         if (!quiet)
             print("OpenCV findChessboardCorners+cornerSubPix", s, "(up to half turn)");
     }
