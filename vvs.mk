@@ -10,7 +10,7 @@
 VVS_DIR ?= .
 VVS_REAL ?= double
 VVS_CORE_SRC := $(sort $(wildcard $(VVS_DIR)/src/*.c))
-VVS_CFLAGS := -I$(VVS_DIR)/include
+VVS_CFLAGS := -I$(VVS_DIR)/include -fno-math-errno  # the core never reads errno
 ifeq ($(VVS_REAL),float)
 VVS_CFLAGS += -DVVS_USE_FLOAT
 else ifneq ($(VVS_REAL),double)

@@ -13,7 +13,7 @@ static const char *const param_names[VVS_MODEL_COUNT][VVS_CAM_MAX_PARAMS] = {
 static const int32_t model_nparams[VVS_MODEL_COUNT] = {4, 5, 9, 9};
 static const char *const model_names[VVS_MODEL_COUNT] = {"perspective", "radial", "weng", "brown"};
 
-static int model_ok(vvs_model m) { return (int)m >= 0 && (int)m < VVS_MODEL_COUNT; }
+static int model_ok(vvs_model m) { return (uint32_t)m < (uint32_t)VVS_MODEL_COUNT; }
 
 int32_t vvs_model_nparams(vvs_model model) { return model_ok(model) ? model_nparams[model] : 0; }
 

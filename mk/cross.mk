@@ -1,0 +1,100 @@
+# cross.mk - ARM Linux cross checks: libvvs and the C unit tests built with
+# Debian's cross compilers and run under qemu-user.
+#
+#   make check-aarch64   aarch64-linux-gnu-, double and float
+#   make check-armhf     arm-linux-gnueabihf- (VFPv3-D16, hard float), double
+#                        (CROSS_ARMHF_REALS="double float" for both)
+#   make check-cross     both
+#   make check-aarch64-fma   aarch64, both precisions, with -ffp-contract=fast
+#                            (FMA contraction on): informational, see below
+#
+# Each configuration is one `make test` in its own build dir
+# (build/<arch>-<real>) with EXEC="timeout ... qemu-<arch> -L <sysroot>".
+# The tests see VVS_TEST_EMULATED=1 in their environment: a test whose
+# sweep is long (qemu-user runs ~20x slower than native) may thin it.
+# The tests' own per-precision bounds apply unchanged: the cross results
+# must agree with the host within them.  Shell tests of the tool (TEST_SH)
+# are off under EXEC; the C++ tests (Eigen reference) are built only when
+# the target's g++ is installed (CROSS_CXX=1 installs it).  The ports are
+# built without libturbojpeg / libcamera (the host's pkg-config says nothing
+# about the target).
+#
+# FMA: the top Makefile compiles with -ffp-contract=off, so the cross builds
+# round exactly like the host's SSE2 code; only libm (glibc's per-arch
+# sin/cos/atan2...) may differ by an ulp.  VVS_FMA=1 appends
+# -ffp-contract=fast to see what fused multiply-adds change.  Measured
+# (aarch64): double passes every test with 418 fused instructions in the
+# core; float fails one bound, test_pose's |max_px(reproj_stats) -
+# max_px(report)| < 1e-5 px, at 1.05e-5: below the float resolution of a
+# pixel coordinate (ulp(640) = 6.1e-5), met only because both paths round
+# alike without FMA.
+
+# TARGET_PKGS: Debian packages of the target checks; mk/firmware.mk adds
+# its own, so one deps-targets run installs everything at once.
+TARGET_PKGS += gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user \
+               libcmocka-dev:arm64 libcmocka-dev:armhf
+CROSS_CXX ?= 0
+ifeq ($(CROSS_CXX),1)
+TARGET_PKGS += g++-aarch64-linux-gnu g++-arm-linux-gnueabihf
+endif
+# seconds one test executable may run under qemu-user
+CROSS_TIMEOUT ?= 900
+# Unit tests left out of the cross runs, and why:
+#   test_v4l2  its real-syscall case ioctl()s /dev/null; qemu-user does not
+#              translate V4L2 ioctls and returns ENOSYS where a kernel says
+#              ENOTTY, which the port maps to VVS_ERR_IO, not UNSUPPORTED.
+#              (Drop it from here once the port maps ENOSYS to UNSUPPORTED.)
+CROSS_SKIP ?= test_v4l2
+CROSS_ARMHF_REALS ?= double
+CROSS_TEST_C = $(filter-out $(CROSS_SKIP:%=tests/unit/%.c),$(TEST_C))
+
+ifeq ($(VVS_FMA),1)
+CFLAGS += -ffp-contract=fast
+CXXFLAGS += -ffp-contract=fast
+endif
+
+.PHONY: deps-targets check-cross check-aarch64 check-armhf check-aarch64-fma
+
+# Debian packages for the target checks (installed when missing; root on
+# Debian).  The :arm64 / :armhf CMocka packages need the foreign
+# architectures enabled first.
+# $(call deps_install,packages): installs the missing ones
+define deps_install
+	@missing=""; for p in $(sort $(1)); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  for a in arm64 armhf; do \
+	    dpkg --print-foreign-architectures | grep -qx $$a || dpkg --add-architecture $$a || exit 1; \
+	  done; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	    -o DPkg::Lock::Timeout=600 --no-install-recommends $$missing >/dev/null; \
+	fi
+endef
+deps-targets:
+	$(call deps_install,$(TARGET_PKGS))
+
+# $(call cross_test,prefix,qemu,sysroot,real,builddir[,extra make args])
+cross_test = $(MAKE) --no-print-directory test \
+  CROSS_COMPILE=$(1) CC=$(1)gcc CXX=$(1)g++ AR=$(1)ar \
+  VVS_REAL=$(4) BUILDDIR=$(5) SAN=0 DEBUG=0 \
+  EXEC="env VVS_TEST_EMULATED=1 timeout $(CROSS_TIMEOUT) $(2) -L $(3)" \
+  VVS_WITH_TURBOJPEG=0 VVS_WITH_LIBCAMERA=0 \
+  TEST_C="$(CROSS_TEST_C)" \
+  $(if $(shell command -v $(1)g++ 2>/dev/null),,TEST_CXX=) $(6)
+
+CROSS_AARCH64_REALS ?= double float
+check-aarch64-%: deps-targets
+	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,$*,build/aarch64-$*)
+check-armhf-%: deps-targets
+	$(call cross_test,arm-linux-gnueabihf-,qemu-arm,/usr/arm-linux-gnueabihf,$*,build/armhf-$*)
+check-aarch64: $(addprefix check-aarch64-,$(CROSS_AARCH64_REALS))
+check-armhf: $(addprefix check-armhf-,$(CROSS_ARMHF_REALS))
+check-cross: check-aarch64 check-armhf
+
+check-aarch64-fma: deps-targets
+	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,double,build/aarch64-double-fma,VVS_FMA=1)
+	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,float,build/aarch64-float-fma,VVS_FMA=1)
+
+CHECK_EXTRA += check-aarch64 check-armhf

@@ -1,0 +1,59 @@
+# firmware.mk - the bare-metal Cortex-M example (examples/firmware) built
+# with arm-none-eabi-gcc + newlib and run under qemu-system-arm.
+#
+#   make firmware          build every FW_TARGETS image under build/fw/<target>
+#   make check-firmware    build, run each under QEMU (semihosting), check the
+#                          exit status and the PASS line; also run the example
+#                          on the host and the no-heap check on the Cortex-M
+#                          core libraries
+#
+# FW_TARGETS entries are <cpu>-<real>: m4f-float (Cortex-M4F, mps2-an386),
+# m7-double (Cortex-M7, mps2-an500), and also m4f-double, m7-float,
+# m0p-float (Cortex-M0+ soft float, run on mps2-an385's Cortex-M3).
+# The example's own Makefile does the work; a firmware project copies it.
+
+FW_TARGETS ?= m4f-float m7-double m0p-float m7-float
+FW_BUILD := $(abspath build/fw)
+FW_HOSTCC ?= gcc
+TARGET_PKGS += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+
+fw_make = $(MAKE) --no-print-directory -C examples/firmware VVS_DIR=$(abspath .) \
+  CC=arm-none-eabi-gcc HOSTCC=$(FW_HOSTCC) GENDIR=$(FW_BUILD)/gen
+# after firmware-gen: build from the generated files, never regenerate (no
+# race between targets built in parallel)
+fw_make_built = $(fw_make) FW_NO_GEN=1
+fw_cpu = $(word 1,$(subst -, ,$(1)))
+fw_real = $(word 2,$(subst -, ,$(1)))
+fw_args = TARGET=$(call fw_cpu,$(1)) VVS_REAL=$(call fw_real,$(1)) BUILDDIR=$(FW_BUILD)/$(1)
+
+.PHONY: firmware firmware-gen check-firmware check-firmware-host check-noheap-fw $(addprefix firmware-,$(FW_TARGETS)) \
+        $(addprefix check-firmware-,$(FW_TARGETS))
+
+# data and expected values first (shared by all targets), then the images
+firmware-gen:
+	+$(fw_make) TARGET=m4f BUILDDIR=$(FW_BUILD)/gen gen
+$(addprefix firmware-,$(FW_TARGETS)): firmware-%: firmware-gen deps-targets
+	+$(fw_make_built) $(call fw_args,$*) all
+firmware: $(addprefix firmware-,$(FW_TARGETS))
+
+$(addprefix check-firmware-,$(FW_TARGETS)): check-firmware-%: firmware-%
+	+$(fw_make_built) $(call fw_args,$*) run
+
+# The example on the build machine in both precisions (it must agree with
+# the host's own expected values exactly; this checks the example itself).
+check-firmware-host: firmware-gen
+	+@for r in double float; do \
+	  $(fw_make_built) TARGET=m4f VVS_REAL=$$r BUILDDIR=$(FW_BUILD)/gen host >$(FW_BUILD)/gen/host-$$r.log 2>&1 \
+	  || { cat $(FW_BUILD)/gen/host-$$r.log; echo "firmware example on the host ($$r): FAILED"; exit 1; }; \
+	done
+	@echo "firmware example on the host: passed (both precisions)"
+
+# No allocator and nothing outside the libm/libc allow-list in the
+# Cortex-M builds of the core.
+check-noheap-fw: firmware
+	NM=arm-none-eabi-nm sh tests/check_noheap.sh $(foreach t,$(FW_TARGETS),$(FW_BUILD)/$(t)/libvvs.a)
+
+check-firmware: check-firmware-host $(addprefix check-firmware-,$(FW_TARGETS)) check-noheap-fw
+	@echo "check-firmware: $(FW_TARGETS) passed under qemu-system-arm"
+
+CHECK_EXTRA += check-firmware

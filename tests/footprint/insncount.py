@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""insncount.py - instructions per solve of the firmware example's problems
+(examples/firmware/bench.c: 0 = nothing, 1 = vvs_pose_solve from a guess,
+2 = vvs_pose_estimate with no guess, 3 = vvs_calibrate of 5 views).
+
+    insncount.py qemu LABEL DIR PLUGIN QEMU-COMMAND...
+        Runs DIR/bench{0,1,2,3}.elf (or DIR/bench{k} when no .elf exists)
+        as QEMU-COMMAND... -plugin PLUGIN,lo=..,hi=.. -d plugin <image>, the
+        last QEMU-COMMAND word being '-kernel' or nothing; lo/hi come from
+        DIR/bench{k}.map (the core's .text).  Prints one result line.
+    insncount.py callgrind LABEL DIR
+        Runs DIR/bench{1,2,3} under valgrind --tool=callgrind with
+        --toggle-collect on the solver function.  Prints one result line.
+    insncount.py table FILE...
+        Formats result lines as a table.
+
+A result line: LABEL, then for each of the three solves "total:core:stack"
+where total is the instructions of the call with libm/libc/libgcc (qemu:
+bench k minus bench 0), core the part executed inside the core's .text
+(qemu only, '-' otherwise) and stack the bytes of stack the run used
+(Cortex-M only, '-' otherwise).
+"""
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import mapsize  # noqa: E402
+
+COUNT = re.compile(r'insns total=(\d+) range=(\d+)')
+STACK = re.compile(r'stack (\d+) bytes')
+SOLVER = {1: 'vvs_pose_solve', 2: 'vvs_pose_estimate', 3: 'vvs_calibrate'}
+
+
+def image(directory, k):
+    elf = os.path.join(directory, 'bench%d.elf' % k)
+    return elf if os.path.exists(elf) else os.path.join(directory, 'bench%d' % k)
+
+
+def run(cmd):
+    p = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                       stderr=subprocess.STDOUT, timeout=900, check=False)
+    out = p.stdout.decode('utf-8', 'replace')
+    if p.returncode != 0:
+        sys.stderr.write(out)
+        raise SystemExit('insncount: %s exited with %d' % (' '.join(cmd), p.returncode))
+    return out
+
+
+def qemu(label, directory, plugin, command):
+    res = {}
+    for k in range(4):
+        lo, hi = mapsize.parse(os.path.join(directory, 'bench%d.map' % k))['range']
+        cmd = list(command)
+        img = image(directory, k)
+        opt = '%s,lo=0x%x,hi=0x%x' % (plugin, lo, hi + 1)  # +1: Thumb addresses
+        if cmd and cmd[-1] == '-kernel':
+            cmd = cmd[:-1] + ['-plugin', opt, '-d', 'plugin', '-kernel', img]
+        else:
+            cmd = cmd + ['-plugin', opt, '-d', 'plugin', img]
+        out = run(cmd)
+        m = COUNT.search(out)
+        if not m:
+            sys.stderr.write(out)
+            raise SystemExit('insncount: no count from %s' % img)
+        s = STACK.search(out)
+        res[k] = (int(m.group(1)), int(m.group(2)), int(s.group(1)) if s else 0)
+    cells = [label]
+    for k in (1, 2, 3):
+        stack = res[k][2]
+        cells.append('%d:%d:%s' % (res[k][0] - res[0][0], res[k][1] - res[0][1],
+                                   str(stack) if stack else '-'))
+    print(' '.join(cells))
+
+
+def callgrind(label, directory):
+    cells = [label]
+    for k in (1, 2, 3):
+        out = run(['valgrind', '--tool=callgrind', '--callgrind-out-file=/dev/null',
+                   '--toggle-collect=%s' % SOLVER[k], image(directory, k)])
+        m = re.search(r'Collected\s*:\s*(\d+)', out)
+        if not m:
+            sys.stderr.write(out)
+            raise SystemExit('insncount: no callgrind count for bench %d' % k)
+        cells.append('%s:-:-' % m.group(1))
+    print(' '.join(cells))
+
+
+def table(files):
+    rows = []
+    for f in files:
+        with open(f, encoding='utf-8') as fh:
+            rows += [line.split() for line in fh if line.strip()]
+    heads = ['vvs_pose_solve', 'vvs_pose_estimate', 'vvs_calibrate (5 views)']
+    print('instructions per call (executed, not cycles; -O2 -ffp-contract=off; '
+          'data of examples/firmware, 54 points per view)')
+    print('total: with libm/libc/libgcc (host: valgrind callgrind, inclusive); core: inside the core\'s .text; '
+          'stack: bytes used by the run (Cortex-M)')
+    print('%-22s' % 'target' + ''.join('| %-29s' % h for h in heads))
+    print('%-22s' % '' + ''.join('| %10s %10s %7s ' % ('total', 'core', 'stack') for _ in heads))
+    for r in rows:
+        line = '%-22s' % r[0]
+        for c in r[1:4]:
+            t, core, st = c.split(':')
+            line += '| %10s %10s %7s ' % (t, core, st)
+        print(line)
+
+
+def main(argv):
+    if len(argv) >= 5 and argv[1] == 'qemu':
+        qemu(argv[2], argv[3], argv[4], argv[5:])
+    elif len(argv) == 4 and argv[1] == 'callgrind':
+        callgrind(argv[2], argv[3])
+    elif len(argv) >= 3 and argv[1] == 'table':
+        table(argv[2:])
+    else:
+        sys.stderr.write(__doc__)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv))
