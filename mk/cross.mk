@@ -44,7 +44,10 @@ CROSS_TIMEOUT ?= 900
 #              translate V4L2 ioctls and returns ENOSYS where a kernel says
 #              ENOTTY, which the port maps to VVS_ERR_IO, not UNSUPPORTED.
 #              (Drop it from here once the port maps ENOSYS to UNSUPPORTED.)
-CROSS_SKIP ?= test_v4l2
+#   test_detect_chessboard, test_detect_circles  their rendered sweeps take
+#              minutes under qemu-user (190 s for the chessboard) in each of
+#              the cross configurations; run them with CROSS_SKIP=test_v4l2.
+CROSS_SKIP ?= test_v4l2 test_detect_chessboard test_detect_circles
 CROSS_ARMHF_REALS ?= double
 CROSS_TEST_C = $(filter-out $(CROSS_SKIP:%=tests/unit/%.c),$(TEST_C))
 

@@ -123,6 +123,93 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
                               const vvs_chessboard_opts *opts, vvs_real *work, size_t work_len,
                               vvs_point *pts, int32_t pts_cap, vvs_chessboard_info *info);
 
+/* ---- circle grids ------------------------------------------------------
+ *
+ * Theory.  Dark discs on white paper (vvs/target.h: VVS_TARGET_CIRCLES,
+ * VVS_TARGET_ACIRCLES).  The detector
+ *  1. thresholds each pixel against the mean of a (2 window + 1)^2 box around
+ *     it (running column sums over the frame, no frame-sized storage): dark
+ *     when I < mean - min_contrast / 2, which follows lighting gradients;
+ *  2. labels 8-connected dark regions row by row (run-length rows,
+ *     union-find with per-row compaction, so the label table never exceeds
+ *     the width) and keeps regions whose second moments describe a filled
+ *     ellipse (area / (pi a b) near 1, axis ratio <= 4) not touching the
+ *     frame edge, on clean paper (a plane fits the grey levels of the
+ *     annulus around it);
+ *  3. refines each centre as the grey-level weighted centroid of the region
+ *     (weights: white level minus grey level over the region's box grown by
+ *     2 px, the white level a plane fitted to the box outline);
+ *  4. grows a lattice from a central blob by predicting each neighbour's
+ *     position from the local lattice vectors (nearest neighbours: the grid
+ *     axes for symmetric grids, the diagonals for asymmetric ones), checks
+ *     that it is exactly rows x cols, fully populated, with similar blob
+ *     sizes and smooth rows and columns, and orders it as the target model.
+ *
+ * Perspective: the centre of a disc's image (an ellipse) is NOT the image
+ * of the disc's centre.  The offset grows with the disc radius and the tilt
+ * (about r^2 tan(tilt) / Z in normalised units): the points returned are
+ * image centroids, so a solver fed with them is biased by that much.  A
+ * future ellipse feature in the core can correct it; until then keep discs
+ * small (radius <= spacing / 4) or prefer chessboards for calibration.
+ *
+ * Ordering: as for chessboards (+x to +y turns towards increasing image
+ * angle).  A symmetric grid has no colour cue, so its origin is always chosen
+ * by the image position rule (+x axis most to the right; with rows == cols,
+ * of four orderings).  An asymmetric grid with an odd number of rows has a
+ * unique ordering; with an even number of rows it is symmetric under a half
+ * turn and the same rule applies.  vvs_circles_info.symmetric says when.
+ */
+
+/* ---- internal (workspace size only) ---- */
+typedef struct vvs__blob_acc {
+    int64_t sx, sy, sxx, sxy, syy;         /* moments, pixels */
+    int32_t parent, area, x0, x1, y0, y1;  /* union-find, pixels, bbox */
+    int32_t last, border;                  /* last row seen, touches frame edge */
+} vvs__blob_acc;
+typedef struct vvs__blob {
+    vvs_real x, y;      /* refined centre, pixels */
+    vvs_real area;      /* pixels */
+    int32_t a, b, comp; /* lattice coordinates, walk id */
+    vvs_real e[2][2];   /* local lattice vectors, pixels */
+} vvs__blob;
+#define VVS__CIRCLE_RUNS(width) ((size_t)(width) / 2 + 2)
+/* ---- end of internal ---- */
+
+/* Most blobs kept for a rows x cols grid. */
+#define VVS_CIRCLES_MAX_BLOBS(rows, cols) (3 * (size_t)(rows) * (size_t)(cols) + 128)
+
+/* Reals of workspace for frames up to width pixels wide. */
+#define VVS_CIRCLES_WORK_LEN(width, rows, cols)                                                  \
+    (((size_t)(width) * sizeof(int32_t) + 2 * VVS__CIRCLE_RUNS(width) * 3 * sizeof(int32_t) +    \
+      2 * (2 * VVS__CIRCLE_RUNS(width)) * sizeof(vvs__blob_acc) +                                \
+      2 * VVS__CIRCLE_RUNS(width) * sizeof(int32_t) +                                            \
+      VVS_CIRCLES_MAX_BLOBS(rows, cols) * (sizeof(vvs__blob) + sizeof(int32_t)) +                \
+      (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 128 + sizeof(vvs_real) - 1) /          \
+     sizeof(vvs_real))
+
+/* Options.  A zeroed struct means all defaults. */
+typedef struct vvs_circles_opts {
+    int32_t min_contrast; /* grey levels between disc and paper, [4, 255]; 0 -> 20 */
+    int32_t window;       /* half-size of the threshold box, pixels, [4, 64];
+                             0 -> max(8, min(width, height) / 16) */
+    int32_t min_area;     /* smallest disc image, pixels, >= 4; 0 -> 12 */
+} vvs_circles_opts;
+
+typedef struct vvs_circles_info {
+    int32_t blobs;      /* elliptic dark regions kept */
+    int32_t largest;    /* blobs in the largest lattice grown */
+    int32_t symmetric;  /* 1: the image position rule chose the origin */
+} vvs_circles_info;
+
+/* Find a circle grid t (VVS_TARGET_CIRCLES with rows, cols >= 3, or
+ * VVS_TARGET_ACIRCLES with rows >= 3, cols >= 2: smaller dot lattices are
+ * common in text and UI images) in img (img_len readable bytes).  On success
+ * pts[0 .. rows*cols - 1] receive the object points (vvs_target_point) and
+ * the refined image centroids.  Errors as vvs_detect_chessboard. */
+vvs_err vvs_detect_circles(const vvs_image *img, size_t img_len, const vvs_target *t,
+                           const vvs_circles_opts *opts, vvs_real *work, size_t work_len,
+                           vvs_point *pts, int32_t pts_cap, vvs_circles_info *info);
+
 #ifdef __cplusplus
 }
 #endif
