@@ -76,21 +76,21 @@ namespace {
 /* The float solver's default stop (relative change of E below 1e-5) leaves
  * it ~1e-4 short of the minimum it would find (measured max 1.6e-4). */
 constexpr double PARAM_BOUND[2] = {3e-4, 3e-4}; /* default options, (unused) */
-constexpr double SLOW_PARAM_BOUND[2] = {5e-4, 5e-4};
+constexpr double SLOW_PARAM_BOUND[2] = {2e-3, 2e-3}; /* k3 cases: measured up to 6.8e-4 (clang) */
 constexpr double STAY_TOL = 2e-5;               /* started at the reference minimum */
 constexpr double RMS_REL_TOL = 1e-4;            /* final RMS, vvs vs reference */
 constexpr double RMS_REPORT_TOL = 1e-4;         /* vvs's reported RMS vs ours at its result */
 constexpr double MODEL_TOL = 1e-6;              /* projection, relative to r_max */
 #else
-/* [0] with the default options (stop when E changes by < 1e-8 px^2): in
- * weakly determined directions (k2 vs k3, single view) the solver stops up
- * to ~1.4e-7 away; [1] with opts.tol = TIGHT_TOL: the minimum itself. */
+/* [0] with the default options, [1] with opts.tol = TIGHT_TOL (measured
+ * max 8e-9 and 6e-9). */
 constexpr double PARAM_BOUND[2] = {1e-8, 1e-8};
-/* Weng's model: decentering/thin prism trade against principal point and
- * rotation; convergence is linear (the reference needs 25-100 LM steps plus
- * Newton polishing) and vvs's "negligible step" stop leaves it up to ~4e-6
- * (default) / ~1e-7 (any tol, even 1e-24) short of the minimum. */
-constexpr double SLOW_PARAM_BOUND[2] = {1e-5, 3e-7};
+/* Weakly determined problems (Weng: decentering/thin prism trade against
+ * principal point and rotation; brown with k3: k1-k2-k3 trade): convergence
+ * is linear (the reference needs 25-100 LM steps plus Newton polishing) and
+ * vvs's stop ("negligible step") leaves it short of the minimum whatever
+ * the tol (measured 1.2e-7, also with tol = 1e-24). */
+constexpr double SLOW_PARAM_BOUND[2] = {1e-6, 3e-7};
 /* Started at the reference minimum vvs must not move: its fixed point is the
  * true minimum, i.e. its Jacobians are exact (measured ~1e-14). */
 constexpr double STAY_TOL = 1e-11;
@@ -726,7 +726,7 @@ struct Tally {
                     PARAM_BOUND[0]);
         if (!VVS_REAL_IS_FLOAT) std::printf(", %.2e (bound %.0e) tol=%.0e", param[1], PARAM_BOUND[1], TIGHT_TOL);
         if (slow_param[0] > 0) {
-            std::printf("; slow cases (weng, brown-full) %.2e (bound %.0e)", slow_param[0], SLOW_PARAM_BOUND[0]);
+            std::printf("; slow cases (weng, brown-k1k2k3, brown-full) %.2e (bound %.0e)", slow_param[0], SLOW_PARAM_BOUND[0]);
             if (!VVS_REAL_IS_FLOAT) std::printf(", %.2e (bound %.0e) tight", slow_param[1], SLOW_PARAM_BOUND[1]);
         }
         std::printf("; RMS diff %.2e (bound %.0e); reported-vs-own RMS %.2e; moved from the reference minimum "
@@ -805,7 +805,23 @@ void run_case(const Problem &pb, const Solution &start, const vvs_solve_opts &ba
         return;
     }
     check_run(pb, start, r0, base.fix);
-    const RefResult ref = ref_solve(pb, start);
+    RefResult ref = ref_solve(pb, start);
+    {
+        /* Several minima (Weng's g terms trade off against u0, v0): the two
+         * descents may end in different ones, depending on rounding.  When
+         * vvs's is the deeper, the reference restarted there must stay
+         * there (vvs's point is a minimum of the independent cost) and is
+         * the one to compare with. */
+        const double own = rms_of(residual_of(pb, r0.sol));
+        if (own < ref.rms * (1.0 - 1e-6)) {
+            const RefResult deeper = ref_solve(pb, r0.sol);
+            std::printf("  [%s] vvs reached a deeper minimum (RMS %.9g vs the reference's %.9g); the reference "
+                        "restarted there ends at RMS %.9g\n",
+                        g_label, own, ref.rms, deeper.rms);
+            EXPECT(deeper.rms <= ref.rms);
+            if (deeper.rms <= ref.rms) ref = deeper;
+        }
+    }
     tally.cases++;
     tally.grad = std::max(tally.grad, ref.grad);
     EXPECT(ref.grad <= REF_GRAD_TOL); /* the reference itself reached its minimum */
@@ -901,7 +917,7 @@ struct CalibCase {
     int model;
     uint32_t fix;
     int tie;
-    int slow; /* SLOW: weakly determined (weng; brown k1-k2-k3), SLOW_PARAM_BOUND from the start;
+    int slow; /* SLOW: weakly determined (weng; brown with k3), SLOW_PARAM_BOUND from the start;
                  NOFLOAT: beyond float (scaled cond(J^T J) ~1e9 > 1/FLT_EPSILON), skipped in float */
 };
 
@@ -923,7 +939,7 @@ const CalibCase CALIB_CASES[] = {
     {"weng", VVS_MODEL_WENG, 0, 0, SLOW | NOFLOAT},
     {"brown-k1", VVS_MODEL_BROWN, FIX_K2P1P2K3, 0, 0},
     {"brown-k1k2", VVS_MODEL_BROWN, FIX_P1P2K3, 0, 0},
-    {"brown-k1k2k3", VVS_MODEL_BROWN, FIX_P1P2, 0, 0},
+    {"brown-k1k2k3", VVS_MODEL_BROWN, FIX_P1P2, 0, SLOW},
     {"brown-k1k2p1p2", VVS_MODEL_BROWN, FIX_K3, 0, 0},
     {"brown-full", VVS_MODEL_BROWN, 0, 0, SLOW},
 };
