@@ -11,6 +11,9 @@
 #include "vvs/pose.h"
 #include "vvs/calib.h"
 #include "vvs/image.h"
+#include "vvs/target.h"
+#include "vvs/render.h"
+#include "vvs/detect.h"
 
 #define VVS_VERSION_MAJOR 0
 #define VVS_VERSION_MINOR 1

@@ -7,13 +7,15 @@
  * measured figure is printed).  Also: lens distortion, symmetric boards and
  * the documented origin rule, YUYV pixel stride, no false positives (noise,
  * gradients, textures, wrong-size, partial and occluded boards), bad input,
- * canaries around the workspace and the output.
+ * canaries around the workspace and the output; end to end, rendered views
+ * -> detection -> calibration recover the camera.
  */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <cmocka.h>
@@ -25,6 +27,19 @@
 #define MAX_ERR_PX 0.35   /* worst single corner, pixels */
 #define ORDER_PX 2.0      /* a corner farther than this from its truth: mis-ordered */
 #define IN_FRAME_PX 4.0   /* "fully in frame": outer board corners this far inside */
+/* end to end (12 rendered views, Brown camera, detect, calibrate) */
+#define E2E_FOCAL_PX 0.6    /* |px - truth|, |py - truth|, pixels (about 4 sigma) */
+#define E2E_CENTRE_PX 0.8   /* |u0 - truth|, |v0 - truth|, pixels */
+#define E2E_RMS_PX 0.05     /* reprojection RMS of the calibration */
+#define E2E_MODEL_PX 0.8    /* whole model over the central 80 % of the frame */
+
+/* VVS_TEST_SHORT=1 in the environment (cross runs under qemu-user) thins
+ * the sweeps about four times: same bounds, fewer poses. */
+static int short_run(void)
+{
+    const char *e = getenv("VVS_TEST_SHORT");
+    return e && e[0] == '1';
+}
 
 #define W 640
 #define H 480
@@ -221,7 +236,7 @@ static void test_sweep_tilt_roll(void **state)
     (void)state;
     memset(&st, 0, sizeof st);
     for (it = 0; it <= 6; it++)
-        for (ir = 0; ir < 24; ir++) {
+        for (ir = 0; ir < 24; ir += short_run() ? 4 : 1) {
             view v;
             memset(&v, 0, sizeof v);
             v.rows = 6;
@@ -260,7 +275,7 @@ static void test_sizes_models_light(void **state)
     memset(&st, 0, sizeof st);
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++)
         for (it = 0; it < 3; it++)
-            for (ir = 0; ir < 5; ir++) {
+            for (ir = 0; ir < (short_run() ? 2 : 5); ir++) {
                 view v;
                 memset(&v, 0, sizeof v);
                 v.rows = cases[c].rows;
@@ -289,7 +304,7 @@ static void test_symmetric_rule(void **state)
     (void)state;
     for (d = 0; d < 3; d++)
         for (it = 0; it < 2; it++)
-            for (ir = 0; ir < 12; ir++) {
+            for (ir = 0; ir < 12; ir += short_run() ? 4 : 1) {
                 view v;
                 vvs_chessboard_info info;
                 vvs_image im = plain();
@@ -630,6 +645,74 @@ static void test_canaries(void **state)
     }
 }
 
+/* The issue's end-to-end check: rendered views -> detect -> calibrate
+ * recovers the camera (px, py, u0, v0 and the distortion by its effect). */
+static void test_end_to_end_calibration(void **state)
+{
+    enum { NV = 12 };
+    static vvs_point pts[NV][54];
+    static vvs_real cwork[VVS_CALIB_WORK_LEN(NV)];
+    vvs_camera cam, est;
+    vvs_target t = board(6, 9);
+    vvs_view views[NV];
+    vvs_pose poses[NV];
+    vvs_report rep;
+    int32_t v, i, j;
+    double worst = 0;
+    (void)state;
+    tu_camera(VVS_MODEL_BROWN, &cam);
+    for (v = 0; v < NV; v++) {
+        vvs_pose P;
+        vvs_vec3 c = {VVS_R(0.1), VVS_R(0.0625), VVS_R(0.0)};
+        vvs_render_opts o;
+        vvs_image_mut out = {g_img, W, H, W};
+        vvs_image im = plain();
+        memset(&o, 0, sizeof o);
+        o.noise_sigma = VVS_R(2.0);
+        o.blur_sigma = VVS_R(0.7);
+        o.offset = VVS_R(30.0);
+        o.gain = VVS_R(180.0);
+        o.seed = (uint64_t)v;
+        synth_look_at(&c, 0.42 + 0.03 * (v % 4), 15.0 + 3.0 * v, 37.0 * v, 20.0 * v, &P);
+        /* move the board about the frame so that the views cover it */
+        P.t.x += (vvs_real)(0.085 * ((v % 3) - 1));
+        P.t.y += (vvs_real)(0.06 * (((v / 3) % 3) - 1));
+        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+                                           g_truth, 54),
+                         VVS_OK);
+        assert_int_equal(vvs_detect_chessboard(&im, sizeof g_img, &t, NULL, dwork(), dwork_len(6, 9),
+                                               pts[v], 54, NULL),
+                         VVS_OK);
+        views[v].pts = pts[v];
+        views[v].n = 54;
+    }
+    memset(&est, 0, sizeof est);
+    est.model = VVS_MODEL_BROWN;
+    est.width = W;
+    est.height = H;
+    assert_int_equal(vvs_calibrate(&est, views, NV, poses, NULL, cwork, VVS_CALIB_WORK_LEN(NV), &rep, NULL),
+                     VVS_OK);
+    for (i = 0; i <= 16; i++)
+        for (j = 0; j <= 12; j++) {
+            vvs_vec2 pix, xn, back;
+            pix.x = (vvs_real)(W * (0.1 + 0.8 * i / 16.0));
+            pix.y = (vvs_real)(H * (0.1 + 0.8 * j / 12.0));
+            assert_int_equal(vvs_camera_undistort(&cam, &pix, &xn), VVS_OK);
+            assert_int_equal(vvs_camera_distort(&est, &xn, &back), VVS_OK);
+            worst = fmax(worst, hypot((double)(back.x - pix.x), (double)(back.y - pix.y)));
+        }
+    print_message("end to end: %d views, reprojection RMS %.4f px; px %.3f py %.3f u0 %.3f v0 %.3f "
+                  "(truth 600 604 322 238); model within %.3f px over the central 80 %%\n",
+                  NV, (double)rep.err.rms_px, (double)est.p[VVS_P_PX], (double)est.p[VVS_P_PY],
+                  (double)est.p[VVS_P_U0], (double)est.p[VVS_P_V0], worst);
+    assert_true(fabs((double)(est.p[VVS_P_PX] - cam.p[VVS_P_PX])) <= E2E_FOCAL_PX);
+    assert_true(fabs((double)(est.p[VVS_P_PY] - cam.p[VVS_P_PY])) <= E2E_FOCAL_PX);
+    assert_true(fabs((double)(est.p[VVS_P_U0] - cam.p[VVS_P_U0])) <= E2E_CENTRE_PX);
+    assert_true(fabs((double)(est.p[VVS_P_V0] - cam.p[VVS_P_V0])) <= E2E_CENTRE_PX);
+    assert_true((double)rep.err.rms_px <= E2E_RMS_PX);
+    assert_true(worst <= E2E_MODEL_PX);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -637,6 +720,7 @@ int main(void)
         cmocka_unit_test(test_symmetric_rule),    cmocka_unit_test(test_pixel_stride),
         cmocka_unit_test(test_no_false_positives), cmocka_unit_test(test_wrong_partial_occluded),
         cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_canaries),
+        cmocka_unit_test(test_end_to_end_calibration),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,6 +12,7 @@
 #include <setjmp.h>
 #include <stdint.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <cmocka.h>
@@ -24,6 +25,14 @@
 #define PROJ_RMS_PX 0.08   /* against the projected centres (bias included) */
 #define ORDER_PX 3.0       /* farther than this from its truth: mis-ordered */
 #define IN_FRAME_PX 6.0
+
+/* VVS_TEST_SHORT=1 in the environment (cross runs under qemu-user) thins
+ * the sweeps about four times: same bounds, fewer poses. */
+static int short_run(void)
+{
+    const char *e = getenv("VVS_TEST_SHORT");
+    return e && e[0] == '1';
+}
 
 #define W 640
 #define H 480
@@ -218,7 +227,7 @@ static void sweep(const char *name, vvs_target_type type, int32_t rows, int32_t 
     int32_t it, ir, frames = 0, found = 0, npts = 0;
     double s2c = 0, s2p = 0, worst = 0, secs = 0;
     for (it = 0; it <= 6; it++)
-        for (ir = 0; ir < nroll; ir++) {
+        for (ir = 0; ir < nroll; ir += short_run() ? 3 : 1) {
             view v;
             vvs_circles_info info;
             vvs_image im = plain();
