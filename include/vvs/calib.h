@@ -48,7 +48,10 @@ vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, 
  * view's pose from its homography / DLT.  Distortion starts at zero. */
 vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses);
 
-/* vvs_calib_init then vvs_calib_solve (fix and tie_aspect from opts). */
+/* vvs_calib_init then vvs_calib_solve (fix and tie_aspect from opts): a
+ * distortion-free stage first, then the requested model.  Parameters held
+ * fixed by opts->fix keep the caller's values in *cam (the linear
+ * initialisation's values are used for the free ones). */
 vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
                       const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
                       vvs_report *rep, vvs_view_report *vrep);

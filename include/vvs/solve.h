@@ -33,7 +33,8 @@ typedef enum vvs_term {
     VVS_TERM_NONE = 0,
     VVS_TERM_CONVERGED = 1, /* error change below tol (or negligible step) */
     VVS_TERM_MAX_ITER = 2,  /* iteration budget spent */
-    VVS_TERM_DIVERGED = 3,  /* error grew without bound or became non-finite */
+    VVS_TERM_DIVERGED = 3,  /* error grew without bound or became non-finite, or (fixed-gain
+                               law) a step put a point behind the camera */
     VVS_TERM_SINGULAR = 4   /* normal equations singular */
 } vvs_term;
 

@@ -70,11 +70,10 @@ namespace {
 
 /* ---- bounds, per precision ------------------------------------------------ */
 #if VVS_REAL_IS_FLOAT
-/* vvs computes in float: a residual carries ~6e-8 * 1000 px of rounding,
- * which limits how well the float solver can locate the minimum.  No
- * tight-tolerance run in float (E itself is only good to ~1e-7). */
-/* The float solver's default stop (relative change of E below 1e-5) leaves
- * it ~1e-4 short of the minimum it would find (measured max 1.6e-4). */
+/* vvs computes in float: a residual carries ~6e-8 * 1000 px of rounding, and
+ * the float default stop (relative change of E below 1e-5) leaves it ~1e-4
+ * short of the minimum (measured max 7e-5; 6.8e-4 on k3 cases with clang).
+ * No tight-tolerance run in float (E itself is only good to ~1e-7). */
 constexpr double PARAM_BOUND[2] = {3e-4, 3e-4}; /* default options, (unused) */
 constexpr double SLOW_PARAM_BOUND[2] = {2e-3, 2e-3}; /* k3 cases: measured up to 6.8e-4 (clang) */
 constexpr double STAY_TOL = 2e-5;               /* started at the reference minimum */
@@ -812,7 +811,10 @@ void run_case(const Problem &pb, const Solution &start, const vvs_solve_opts &ba
          * vvs's is the deeper, the reference restarted there must stay
          * there (vvs's point is a minimum of the independent cost) and is
          * the one to compare with. */
-        const double own = rms_of(residual_of(pb, r0.sol));
+        /* vvs's R rounded to float is not quite a rotation, and a slightly
+         * non-rigid R fits a little better: compare its cost at the nearest
+         * rotation (pack: rotation vector), a point of the reference's space. */
+        const double own = rms_of(residual(pb, pack(pb, r0.sol)));
         if (own < ref.rms * (1.0 - 1e-6)) {
             const RefResult deeper = ref_solve(pb, r0.sol);
             std::printf("  [%s] vvs reached a deeper minimum (RMS %.9g vs the reference's %.9g); the reference "
