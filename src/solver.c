@@ -299,8 +299,11 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
         vvs_real *C = shared_at(work, nv, nf, b);
         vvs_real S0[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
         e = reduced_system(work, nv, nf, b, VVS_R(0.0), S, r);
-        if (e != VVS_OK)
+        if (e != VVS_OK) {
+            if (rep)
+                rep->cond = VVS__REAL_MAX; /* numerically singular */
             return VVS_ERR_SINGULAR;
+        }
         /* S holds L; rebuild S0 = L L^T for the condition estimate */
         for (j = 0; j < nf; j++)
             for (k = 0; k < nf; k++) {
@@ -332,8 +335,11 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
     for (v = 0; v < nv; v++) {
         bank_view bv = bank_at(work, nf, v, b);
         vvs_real L[36], cov[36], Y[6 * VVS_CAM_MAX_PARAMS], sd[6];
-        if (factor_block(&bv, VVS_R(0.0), L) != VVS_OK)
+        if (factor_block(&bv, VVS_R(0.0), L) != VVS_OK) {
+            if (rep)
+                rep->cond = VVS__REAL_MAX;
             return VVS_ERR_SINGULAR;
+        }
         vvs__chol_inverse(6, L, 6, cov, 6);
         cond = vvs__max(cond, vvs__scaled_cond_inv(6, bv.A, cov));
         if (nf > 0) {
