@@ -102,7 +102,7 @@ static vvs_err factor_block(const bank_view *bv, vvs_real mu, vvs_real L[36])
 }
 
 /* Reduced (Schur) system S dxi = r of the intrinsics at damping mu, factored
- * into S.  Also returns Y_i = A_i^-1 B_i implicitly recomputed later. */
+ * into S.  (step() and finish() refactor the view blocks as they need them.) */
 static vvs_err reduced_system(vvs_real *work, int32_t nv, int32_t nf, int32_t b, vvs_real mu,
                               vvs_real *S, vvs_real *r)
 {
@@ -296,7 +296,6 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
     sigma2 = dof > 0 ? ssr / (vvs_real)dof : VVS_R(0.0);
     if (nf > 0) {
         /* undamped Schur complement; its scaled condition joins the views' */
-        vvs_real *C = shared_at(work, nv, nf, b);
         vvs_real S0[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
         e = reduced_system(work, nv, nf, b, VVS_R(0.0), S, r);
         if (e != VVS_OK) {
@@ -312,7 +311,6 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
                     s += S[j * nf + i] * S[k * nf + i];
                 S0[j * nf + k] = s;
             }
-        (void)C;
         vvs__chol_inverse(nf, S, nf, Sinv, nf);
         cond = vvs__max(cond, vvs__scaled_cond_inv(nf, S0, Sinv));
     }
