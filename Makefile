@@ -70,6 +70,9 @@ TEST_LIBS := -lcmocka -lm
 # rules and may append to TEST_BIN, TEST_SH and CHECK_EXTRA (targets that
 # `make check` runs after the host suites).
 CHECK_EXTRA :=
+# What the vvs tool links beyond libvvshost and libvvs (mk/tool.mk fills them).
+CLI_EXTRA_LIBS :=
+CLI_EXTRA_LDLIBS :=
 # Debian packages the test suite needs (installed by deps-test when missing);
 # fragments append theirs.
 TEST_PKGS := libcmocka-dev libeigen3-dev python3-opencv clang g++
@@ -95,7 +98,7 @@ $(HOSTLIB): $(HOST_OBJ)
 	rm -f $@ && $(AR) rcs $@ $^
 $(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
 
 $(BUILDDIR)/tests/%: tests/unit/%.c $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)

@@ -13,6 +13,9 @@
 #include "diag.h"
 #include "json.h"
 #include "pts.h"
+#include "vvs/target.h"
+#include "vvs/detect.h"
+#include "track.h"
 
 #define CLI_STR_(x) #x
 #define CLI_STR(x) CLI_STR_(x) /* a macro's value as a string literal */
@@ -26,6 +29,9 @@ int cmd_calibrate(int argc, char **argv);
 int cmd_pose(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_detect(int argc, char **argv);
+int cmd_track(int argc, char **argv);
 
 /* --- arguments ---------------------------------------------------------- */
 
@@ -63,6 +69,50 @@ int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t 
  * 0 on success; -1 with "path:line: message" printed. */
 int cli_load_points(const char *cmd, const char *path, pts_set **out);
 
+/* --target SPEC (targetspec.h).  0 on success; -1 with a message printed. */
+int cli_parse_target(const char *cmd, const char *spec, vvs_target *t);
+
+/* WxH with both sides in [1, 32768].  0 on success. */
+int cli_parse_size(const char *s, int32_t *w, int32_t *h);
+
+/* The camera of --camera FILE or --intrinsics px,py,u0,v0 (a perspective
+ * camera of size 0x0); exactly one of them non-NULL.  0 on success; -1
+ * with a message printed. */
+int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_camera *cam);
+
+/* Milliseconds on a monotonic clock (differences only). */
+double cli_now_ms(void);
+
+/* --- images: detection of a target in image files (board.c) -------------- */
+
+/* What detection found in one image. */
+typedef struct cli_image_result {
+    const char *path;          /* as given */
+    char name[PTS_NAME_MAX];   /* the view's name: the file's base name, made unique */
+    vvs_err status;            /* VVS_OK: found; VVS_ERR_NOT_FOUND: no board; other: failed */
+    char detail[160];          /* why not found, or a remark ("symmetric board: ...") */
+    int32_t view;              /* index of its view in the point set, -1 if none */
+    int32_t n;                 /* points found */
+    track_detect_info info;    /* the detector's account */
+    double ms;                 /* detection time, milliseconds */
+} cli_image_result;
+
+/* Read every image (PGM, and JPEG / PNG when built with them), detect t in
+ * it (chessboard or circle grid) and put one view per image with the target
+ * into the tool's point set *out ("image W H" from the images, which must
+ * all have one size).  res[n] receives each image's result.  0 on success
+ * (targets found or not); -1 with a message printed for an unreadable
+ * image or mixed sizes. */
+int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, int n,
+                      pts_set **out, cli_image_result *res);
+
+/* Summary line: "left01.pgm: found 54 points" or "...: NOT FOUND (why)". */
+void cli_print_image(FILE *f, const cli_image_result *r);
+/* "images: N (k with the target, m without)" and a line per image. */
+void cli_print_images(FILE *f, const cli_image_result *r, int32_t n);
+/* The "images" array of the JSON outputs (a key must be pending). */
+void cli_json_images(json_writer *w, const cli_image_result *r, int32_t n);
+
 /* --- naming ------------------------------------------------------------- */
 
 const char *cli_status_name(vvs_err e);   /* "ok", "no_convergence", ... */
@@ -83,7 +133,21 @@ typedef struct cli_view_result {
     int32_t iterations;
     vvs_term termination;
     vvs_real ambiguity;   /* planar no-guess: RMS(best)/RMS(second); < 0: none */
+    /* calibrate only */
+    int32_t outlier;      /* RMS above CLI_OUTLIER_RATIO x the median view RMS (and
+                             above CLI_OUTLIER_MIN_PX) */
+    int32_t dropped;      /* --drop-outliers: left out of the final solve */
+    vvs_real first_rms_px; /* ... its RMS in the first solve */
+    int32_t has_truth;    /* synthetic views: the pose error against the truth */
+    vvs_real truth_rot_deg, truth_trans_mm;
 } cli_view_result;
+
+/* A calibration view is flagged as an outlier when its RMS error exceeds
+ * both CLI_OUTLIER_RATIO times the median view RMS and CLI_OUTLIER_MIN_PX. */
+#define CLI_OUTLIER_RATIO 3.0
+#define CLI_OUTLIER_MIN_PX 0.2
+/* Set v[i].outlier over the views that have a pose; returns the count. */
+int32_t cli_flag_outliers(cli_view_result *v, int32_t n);
 
 /* Everything a run reports. */
 typedef struct cli_result {
@@ -105,6 +169,15 @@ typedef struct cli_result {
     const char *output;        /* calibrate: camera file written, or NULL */
     int32_t nviews;
     const cli_view_result *views;
+    /* image input (calibrate / pose on images or a camera); 0 / NULL otherwise */
+    const char *target;        /* the target spec */
+    int32_t nimages;
+    const cli_image_result *images;
+    const char *source;        /* calibrate from a camera: "v4l2 /dev/video0", ... */
+    int32_t frames_seen;       /* ... frames read while collecting the views */
+    int32_t n_outliers;        /* calibrate: views flagged */
+    int32_t n_dropped;         /* calibrate --drop-outliers: views left out */
+    const vvs_camera *truth;   /* calibrate --synthetic: the camera that rendered the views */
 } cli_result;
 
 void cli_print_human(FILE *f, const cli_result *r);

@@ -1,12 +1,16 @@
 /* cli_util.c - argument parsing, model specs, loading points, names. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "cli.h"
 
 #include <ctype.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
+#include "camfile.h"
 #include "numparse.h"
+#include "targetspec.h"
 #include "textfile.h"
 
 void cli_error(const char *cmd, const char *fmt, ...)
@@ -166,6 +170,96 @@ int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t 
     return 0;
 }
 
+int cli_parse_target(const char *cmd, const char *spec, vvs_target *t)
+{
+    diag d;
+    if (targetspec_parse(spec, t, &d) != VVS_OK) {
+        cli_error(cmd, "--target: %s", d.msg);
+        return -1;
+    }
+    return 0;
+}
+
+int cli_parse_size(const char *s, int32_t *w, int32_t *h)
+{
+    const char *x = strchr(s, 'x');
+    long a, b;
+    if (!x || num_parse_int(s, (size_t)(x - s), 1, 32768, &a) != NUM_OK ||
+        num_parse_int(x + 1, strlen(x + 1), 1, 32768, &b) != NUM_OK)
+        return -1;
+    *w = (int32_t)a;
+    *h = (int32_t)b;
+    return 0;
+}
+
+int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_camera *cam)
+{
+    if (!camera == !intr) {
+        cli_error(cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
+        return -1;
+    }
+    if (camera) {
+        diag d;
+        if (camfile_read(camera, cam, NULL, &d) != VVS_OK) {
+            cli_diag(cmd, camera, &d);
+            return -1;
+        }
+    } else {
+        vvs_real k[4];
+        memset(cam, 0, sizeof *cam);
+        if (cli_parse_reals(intr, k, 4) != 0 ||
+            vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
+                      intr);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+double cli_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int cmp_real(const void *a, const void *b)
+{
+    vvs_real x = *(const vvs_real *)a, y = *(const vvs_real *)b;
+    return (x > y) - (x < y);
+}
+
+int32_t cli_flag_outliers(cli_view_result *v, int32_t n)
+{
+    vvs_real *rms;
+    int32_t i, m = 0, count = 0;
+    double med;
+    for (i = 0; i < n; i++)
+        v[i].outlier = 0;
+    rms = malloc((size_t)(n > 0 ? n : 1) * sizeof *rms);
+    if (!rms)
+        return 0;
+    for (i = 0; i < n; i++)
+        if (v[i].has_pose)
+            rms[m++] = v[i].err.rms_px;
+    if (m < 3) { /* no meaningful median */
+        free(rms);
+        return 0;
+    }
+    qsort(rms, (size_t)m, sizeof *rms, cmp_real);
+    med = m % 2 ? (double)rms[m / 2] : 0.5 * ((double)rms[m / 2 - 1] + (double)rms[m / 2]);
+    free(rms);
+    for (i = 0; i < n; i++) {
+        double r = (double)v[i].err.rms_px;
+        if (v[i].has_pose && r > CLI_OUTLIER_RATIO * med && r > CLI_OUTLIER_MIN_PX) {
+            v[i].outlier = 1;
+            count++;
+        }
+    }
+    return count;
+}
+
 /* The view table is large (VVS_MAX_VIEWS entries): static, one per run. */
 static pts_set g_points;
 
@@ -222,6 +316,11 @@ const char *cli_status_name(vvs_err e)
     case VVS_ERR_IO: return "io";
     case VVS_ERR_UNSUPPORTED: return "unsupported";
     case VVS_ERR_PARSE: return "parse";
+    case VVS_ERR_NOT_FOUND: return "not_found";
+    case VVS_ERR_TIMEOUT: return "timeout";
+    case VVS_ERR_AGAIN: return "again";
+    case VVS_ERR_NODEV: return "nodev";
+    case VVS_ERR_BUSY: return "busy";
     default: return "error";
     }
 }

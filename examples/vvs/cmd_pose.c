@@ -12,13 +12,22 @@
 #include <string.h>
 
 #include "camfile.h"
+#include "image_io.h"
+#include "source.h"
+#include "targetspec.h"
 
 static const char usage[] =
     "usage: vvs pose --points FILE (--camera FILE | --intrinsics px,py,u0,v0) [options]\n"
+    "       vvs pose --target SPEC IMAGE... (--camera FILE | --intrinsics P) [options]\n"
     "\n"
-    "Estimate the pose of every view of a .pts file under known intrinsics.\n"
+    "Estimate the pose of every view of a .pts file, or of the target in every\n"
+    "image, under known intrinsics.\n"
     "\n"
     "  --points FILE        correspondences (.pts; '-' reads stdin)\n"
+    "  --target SPEC        find this target in the images: chessboard:COLSxROWS:SQUARE,\n"
+    "                       circles:COLSxROWS:SPACING[:RADIUS], acircles:...\n"
+    "  IMAGE...             image files (PGM; JPEG, PNG when built with them);\n"
+    "                       --images GLOB adds the files a pattern matches\n"
     "  --camera FILE        camera file (OpenCV YAML: ours, cv2.FileStorage's, OpenCV's\n"
     "                       calibration samples', ROS camera_info)\n"
     "  --intrinsics P       px,py,u0,v0 (pixels) of a distortion-free camera\n"
@@ -29,13 +38,18 @@ static const char usage[] =
     "scratch, and for a planar target the report gives the planar ambiguity\n"
     "RMS(best)/RMS(second) (near 1: the two mirror poses fit about equally).\n"
     "\n"
-    "Exit status: 0 every view solved, 1 a view failed (report still printed),\n"
-    "2 bad arguments or input (message on stderr).\n";
+    "Exit status: 0 every view solved, 1 a view failed or an image had no target\n"
+    "(report still printed), 2 bad arguments or input (message on stderr).\n";
 
 int cmd_pose(int argc, char **argv)
 {
     const char *cmd = "pose";
     const char *points = NULL, *camera = NULL, *intr = NULL, *max_iter_s = NULL;
+    const char *target_s = NULL, *glob_s = NULL;
+    char **images = NULL;
+    int nimages = 0, nfound = 0;
+    cli_image_result *imres = NULL;
+    char spec[TARGETSPEC_MAX_LEN] = "";
     int json = 0, i, rc_exit = CLI_OK;
     pts_set *ps = NULL;
     vvs_camera cam;
@@ -48,11 +62,17 @@ int cmd_pose(int argc, char **argv)
     vvs_term term = VVS_TERM_CONVERGED;
     char errbuf[256] = "";
 
+    images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *images);
+    if (!images) {
+        cli_error(cmd, "out of memory");
+        return CLI_USAGE;
+    }
     for (i = 1; i < argc; i++) {
         const char *v;
         int r;
         if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
             fputs(usage, stdout);
+            free(images);
             return CLI_OK;
         }
         if (strcmp(argv[i], "--json") == 0) {
@@ -62,7 +82,7 @@ int cmd_pose(int argc, char **argv)
 #define OPT(name, var)                                                                             \
     if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
         if (r < 0)                                                                                 \
-            return CLI_USAGE;                                                                      \
+            goto usage_out;                                                                        \
         var = v;                                                                                   \
         continue;                                                                                  \
     }
@@ -70,24 +90,34 @@ int cmd_pose(int argc, char **argv)
         OPT("--camera", camera)
         OPT("--intrinsics", intr)
         OPT("--max-iter", max_iter_s)
+        OPT("--target", target_s)
+        OPT("--images", glob_s)
 #undef OPT
-        cli_error(cmd, "unknown argument '%s' (see vvs pose --help)", argv[i]);
-        return CLI_USAGE;
+        if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            cli_error(cmd, "unknown argument '%s' (see vvs pose --help)", argv[i]);
+            goto usage_out;
+        }
+        images[nimages++] = argv[i];
     }
-    if (!points) {
-        cli_error(cmd, "--points FILE is required (see vvs pose --help)");
-        return CLI_USAGE;
+    if (!points && !target_s) {
+        cli_error(cmd, "--points FILE is required, or --target SPEC with images (see vvs pose "
+                       "--help)");
+        goto usage_out;
+    }
+    if (points && (target_s || nimages || glob_s)) {
+        cli_error(cmd, "--points takes no images or --target");
+        goto usage_out;
     }
     if (!camera == !intr) {
         cli_error(cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
-        return CLI_USAGE;
+        goto usage_out;
     }
     memset(&opts, 0, sizeof opts);
     if (max_iter_s) {
         long n;
         if (cli_parse_long(max_iter_s, 1, 1000000, &n) != 0) {
             cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", max_iter_s);
-            return CLI_USAGE;
+            goto usage_out;
         }
         opts.max_iter = (int32_t)n;
     }
@@ -95,7 +125,7 @@ int cmd_pose(int argc, char **argv)
         diag d;
         if (camfile_read(camera, &cam, NULL, &d) != VVS_OK) {
             cli_diag(cmd, camera, &d);
-            return CLI_USAGE;
+            goto usage_out;
         }
     } else {
         vvs_real k[4];
@@ -103,25 +133,51 @@ int cmd_pose(int argc, char **argv)
             vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
-            return CLI_USAGE;
+            goto usage_out;
         }
     }
-    if (cli_load_points(cmd, points, &ps) != 0)
-        return CLI_USAGE;
+    if (points) {
+        if (cli_load_points(cmd, points, &ps) != 0)
+            goto usage_out;
+    } else {
+        vvs_target t;
+        if (cli_parse_target(cmd, target_s, &t) != 0)
+            goto usage_out;
+        targetspec_format(&t, spec, sizeof spec);
+        if (glob_s && src_glob(cmd, glob_s, &images, &nimages) != 0)
+            goto usage_out;
+        if (nimages == 0) {
+            cli_error(cmd, "--target needs images (IMAGE... or --images GLOB)");
+            goto usage_out;
+        }
+        imres = calloc((size_t)nimages, sizeof *imres);
+        if (!imres) {
+            cli_error(cmd, "out of memory");
+            goto usage_out;
+        }
+        if (cli_detect_images(cmd, &t, images, nimages, &ps, imres) != 0)
+            goto usage_out;
+        for (i = 0; i < nimages; i++)
+            nfound += imres[i].status == VVS_OK;
+    }
     if (cam.width > 0 && (cam.width != ps->width || cam.height != ps->height)) {
         /* Intrinsics are tied to the image size they were calibrated at. */
-        cli_error(cmd, "%s is for %dx%d images but %s has image %d %d", camera, (int)cam.width,
-                  (int)cam.height, points, (int)ps->width, (int)ps->height);
-        return CLI_USAGE;
+        if (points)
+            cli_error(cmd, "%s is for %dx%d images but %s has image %d %d", camera,
+                      (int)cam.width, (int)cam.height, points, (int)ps->width, (int)ps->height);
+        else
+            cli_error(cmd, "%s is for %dx%d images but the images are %dx%d", camera,
+                      (int)cam.width, (int)cam.height, (int)ps->width, (int)ps->height);
+        goto usage_out;
     }
     if (cam.width == 0) {
         cam.width = ps->width;
         cam.height = ps->height;
     }
-    vres = calloc((size_t)ps->nviews, sizeof *vres);
+    vres = calloc((size_t)(ps->nviews > 0 ? ps->nviews : 1), sizeof *vres);
     if (!vres) {
         cli_error(cmd, "out of memory");
-        return CLI_USAGE;
+        goto usage_out;
     }
 
     for (i = 0; i < ps->nviews; i++) {
@@ -168,8 +224,12 @@ int cmd_pose(int argc, char **argv)
         } else {
             if (first_err == VVS_OK) {
                 first_err = rc != VVS_OK ? rc : VVS_ERR_INVALID;
-                snprintf(errbuf, sizeof errbuf, "view '%s' (%s:%d): %s", pv->name, points,
-                         (int)pv->line, vvs_strerror(first_err));
+                if (points)
+                    snprintf(errbuf, sizeof errbuf, "view '%s' (%s:%d): %s", pv->name, points,
+                             (int)pv->line, vvs_strerror(first_err));
+                else
+                    snprintf(errbuf, sizeof errbuf, "image %s: %s", pv->name,
+                             vvs_strerror(first_err));
             }
             term = rep.termination != VVS_TERM_CONVERGED ? rep.termination : term;
         }
@@ -188,6 +248,16 @@ int cmd_pose(int argc, char **argv)
     res.camera_source = camera ? camera : "--intrinsics";
     res.nviews = ps->nviews;
     res.views = vres;
+    res.target = spec[0] ? spec : NULL;
+    res.nimages = imres ? nimages : 0;
+    res.images = imres;
+    if (imres && first_err == VVS_OK && nfound < nimages) {
+        first_err = VVS_ERR_NOT_FOUND;
+        snprintf(errbuf, sizeof errbuf, "the target was not found in %d of %d images",
+                 nimages - nfound, nimages);
+        res.status = first_err;
+        res.error = errbuf;
+    }
     {
         /* Statistics over the points of the views that solved. */
         long n = 0, dof;
@@ -218,5 +288,14 @@ int cmd_pose(int argc, char **argv)
         cli_print_human(stdout, &res);
     }
     free(vres);
+    free(imres);
+    free(images);
+    src_glob_free();
     return rc_exit;
+usage_out:
+    free(vres);
+    free(imres);
+    free(images);
+    src_glob_free();
+    return CLI_USAGE;
 }

@@ -14,13 +14,18 @@ static const char usage[] =
     "(Marchand & Chaumette 2001).\n"
     "\n"
     "commands:\n"
-    "  calibrate   intrinsics and per-view poses from a .pts file of correspondences\n"
-    "  pose        the pose of each view of a .pts file under a known camera\n"
+    "  calibrate   intrinsics and per-view poses from correspondences (.pts), from\n"
+    "              images of a target, or from views collected from a camera\n"
+    "  pose        the pose of each view (.pts or images) under a known camera\n"
+    "  detect      find a calibration target in images, write its correspondences\n"
+    "  track       follow a known target's pose frame to frame (camera, files,\n"
+    "              or a synthetic moving target by default)\n"
+    "  render      draw a synthetic frame of a target and write its exact points\n"
     "  demo        calibrate and solve a pose on built-in synthetic data\n"
     "\n"
     "'vvs COMMAND --help' describes a command.  Files: .pts correspondences\n"
-    "(vvs-points 1), cameras in OpenCV FileStorage YAML.  --json on calibrate\n"
-    "and pose prints one JSON object.\n";
+    "(vvs-points 1), cameras in OpenCV FileStorage YAML, images in PGM (and\n"
+    "JPEG, PNG when built with their libraries).  --json prints JSON.\n";
 
 typedef int (*cmd_fn)(int argc, char **argv);
 
@@ -30,6 +35,9 @@ static const struct {
 } commands[] = {
     {"calibrate", cmd_calibrate},
     {"pose", cmd_pose},
+    {"detect", cmd_detect},
+    {"track", cmd_track},
+    {"render", cmd_render},
     {"demo", cmd_demo},
     {"synth", cmd_synth}, /* test-data generator; not listed in the help */
 };

@@ -26,6 +26,12 @@ void cli_print_human(FILE *f, const cli_result *r)
         fprintf(f, "error: %s\n", r->error ? r->error : vvs_strerror(r->status));
     if (r->camera_source)
         fprintf(f, "camera: %s\n", r->camera_source);
+    if (r->target)
+        fprintf(f, "target: %s\n", r->target);
+    if (r->source)
+        fprintf(f, "source: %s, %d frames read\n", r->source, (int)r->frames_seen);
+    if (r->nimages > 0)
+        cli_print_images(f, r->images, r->nimages);
     fprintf(f, "solver: %s after %d iteration%s, condition %.3g\n", cli_term_name(r->termination),
             (int)r->iterations, r->iterations == 1 ? "" : "s", (double)r->cond);
     fprintf(f, "reprojection error: rms %.4f px, mean %.4f, std %.4f, max %.4f; sigma %.4f px",
@@ -35,7 +41,10 @@ void cli_print_human(FILE *f, const cli_result *r)
         fprintf(f, " (initial mean %.3f px)", (double)r->initial_mean_px);
     fputc('\n', f);
 
-    fprintf(f, "\n%-10s %22s %14s\n", "parameter", "value", r->estimated ? "std dev" : "");
+    fprintf(f, "\n%-10s %22s %14s", "parameter", "value", r->estimated ? "std dev" : "");
+    if (r->truth)
+        fprintf(f, " %16s %12s", "truth", "error");
+    fputc('\n', f);
     for (i = 0; i < np; i++) {
         fprintf(f, "  %-8s %22.10g", vvs_param_name(r->cam.model, i), (double)r->cam.p[i]);
         if (r->estimated && is_fixed(r, i)) {
@@ -44,6 +53,9 @@ void cli_print_human(FILE *f, const cli_result *r)
         } else if (r->estimated) {
             fprintf(f, " %14.3g", (double)r->stddev_p[i]);
         }
+        if (r->truth && r->truth->model == r->cam.model)
+            fprintf(f, " %16.8g %12.3g", (double)r->truth->p[i],
+                    (double)r->cam.p[i] - (double)r->truth->p[i]);
         fputc('\n', f);
     }
     if (any_fixed)
@@ -54,13 +66,19 @@ void cli_print_human(FILE *f, const cli_result *r)
     for (i = 0; i < r->nviews; i++) {
         const cli_view_result *v = &r->views[i];
         fprintf(f, "  %-14s", v->name);
+        if (v->dropped) {
+            fprintf(f, " dropped: outlier (rms %.4f px in the first solve)\n",
+                    (double)v->first_rms_px);
+            continue;
+        }
         if (!v->has_pose) {
             fprintf(f, " failed: %s\n", vvs_strerror(v->status));
             continue;
         }
-        fprintf(f, " %8.4f %8.4f  % .6f % .6f % .6f   % .6f % .6f % .6f\n", (double)v->err.rms_px,
+        fprintf(f, " %8.4f %8.4f  % .6f % .6f % .6f   % .6f % .6f % .6f%s\n", (double)v->err.rms_px,
                 (double)v->err.max_px, (double)v->pose[0], (double)v->pose[1], (double)v->pose[2],
-                (double)v->pose[3], (double)v->pose[4], (double)v->pose[5]);
+                (double)v->pose[3], (double)v->pose[4], (double)v->pose[5],
+                v->outlier ? "  OUTLIER" : "");
         fprintf(f, "  %-14s %17s  +-% .6f % .6f % .6f +-% .6f % .6f % .6f\n", "", "std dev",
                 (double)v->stddev_pose[0], (double)v->stddev_pose[1], (double)v->stddev_pose[2],
                 (double)v->stddev_pose[3], (double)v->stddev_pose[4], (double)v->stddev_pose[5]);
@@ -76,6 +94,11 @@ void cli_print_human(FILE *f, const cli_result *r)
             fputc('\n', f);
         }
     }
+    if (r->n_outliers > 0)
+        fprintf(f, "\n%d outlier view%s (rms above %g x the median view rms and %g px)%s\n",
+                (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", CLI_OUTLIER_RATIO,
+                CLI_OUTLIER_MIN_PX,
+                r->n_dropped > 0 ? ": left out of the final solve" : "; --drop-outliers leaves them out");
     if (r->output)
         fprintf(f, "\nwrote %s\n", r->output);
 }
@@ -177,6 +200,48 @@ int cli_print_json(FILE *f, const cli_result *r)
         json_key(&w, "camera_source");
         json_str(&w, r->camera_source);
     }
+    if (r->target) {
+        json_key(&w, "target");
+        json_str(&w, r->target);
+    }
+    if (r->source) {
+        json_key(&w, "source");
+        json_str(&w, r->source);
+        json_key(&w, "frames_seen");
+        json_int(&w, (long)r->frames_seen);
+    }
+    if (r->images) {
+        json_key(&w, "images");
+        cli_json_images(&w, r->images, r->nimages);
+    }
+    if (r->estimated) {
+        json_key(&w, "n_outliers");
+        json_int(&w, (long)r->n_outliers);
+        json_key(&w, "n_dropped");
+        json_int(&w, (long)r->n_dropped);
+    }
+    if (r->truth) {
+        int32_t tn = vvs_model_nparams(r->truth->model);
+        json_key(&w, "truth");
+        json_obj_begin(&w);
+        json_key(&w, "model");
+        json_str(&w, vvs_model_name(r->truth->model));
+        json_key(&w, "intrinsics");
+        json_obj_begin(&w);
+        for (i = 0; i < 4; i++) {
+            json_key(&w, vvs_param_name(r->truth->model, i));
+            json_num(&w, (double)r->truth->p[i]);
+        }
+        json_obj_end(&w);
+        json_key(&w, "distortion");
+        json_obj_begin(&w);
+        for (i = 4; i < tn; i++) {
+            json_key(&w, vvs_param_name(r->truth->model, i));
+            json_num(&w, (double)r->truth->p[i]);
+        }
+        json_obj_end(&w);
+        json_obj_end(&w);
+    }
     json_key(&w, "output");
     json_str(&w, r->output);
     json_key(&w, "views");
@@ -216,6 +281,18 @@ int cli_print_json(FILE *f, const cli_result *r)
             num_arr(&w, v->stddev_pose, 6);
         else
             json_null(&w);
+        if (r->estimated) {
+            json_key(&w, "outlier");
+            json_bool(&w, v->outlier);
+            json_key(&w, "dropped");
+            json_bool(&w, v->dropped);
+        }
+        if (v->has_truth) {
+            json_key(&w, "truth_err_rot_deg");
+            json_num(&w, (double)v->truth_rot_deg);
+            json_key(&w, "truth_err_trans_mm");
+            json_num(&w, (double)v->truth_trans_mm);
+        }
         json_obj_end(&w);
     }
     json_arr_end(&w);

@@ -1,0 +1,88 @@
+# tool.mk - what the vvs tool links beyond libvvshost + libvvs: image
+# formats and the capture ports (issues 4 and 5).
+#
+# Knobs: VVS_WITH_PNG=0|1 (default: 1 when pkg-config finds libpng, 0 when
+#        cross compiling) lets examples/common/image_io.c read PNG.
+#        JPEG follows VVS_WITH_TURBOJPEG (mk/ports.mk).
+# The top Makefile's $(CLI) rule links
+#   $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) ... $(LDLIBS) $(CLI_EXTRA_LDLIBS)
+# and this fragment fills the two variables.  (Included after ports.mk.)
+#   $(BUILDDIR)/vvs-libcamera.so   the libcamera port as a module (below)
+
+ifndef VVS_WITH_PNG
+ifneq ($(CROSS_COMPILE),)
+VVS_WITH_PNG := 0
+else
+VVS_WITH_PNG := $(shell pkg-config --exists libpng 2>/dev/null && echo 1 || echo 0)
+endif
+endif
+
+IMAGE_IO_DEFS :=
+IMAGE_IO_LDLIBS :=
+ifeq ($(VVS_WITH_TURBOJPEG),1)
+IMAGE_IO_DEFS += -DVVS_WITH_TURBOJPEG
+IMAGE_IO_LDLIBS += $(shell pkg-config --libs libturbojpeg)
+endif
+ifeq ($(VVS_WITH_PNG),1)
+IMAGE_IO_DEFS += -DVVS_WITH_PNG $(patsubst -I%,-isystem %,$(shell pkg-config --cflags libpng))
+IMAGE_IO_LDLIBS += $(shell pkg-config --libs libpng)
+endif
+$(BUILDDIR)/examples/common/image_io.o: CPPFLAGS += $(IMAGE_IO_DEFS)
+
+# The tool: the ports in front of the core, then the ports' and image_io's
+# libraries (libturbojpeg once).
+CLI_EXTRA_LIBS += $(PORTSLIB)
+CLI_EXTRA_LDLIBS += $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS))
+$(CLI): $(PORTSLIB)
+
+# libcamera: the port is built a second time, position independent, as a
+# module the tool dlopen()s for --libcamera only (it looks next to itself,
+# or at $VVS_LIBCAMERA_MODULE).  Linked in, libcamera would load ~25 more
+# shared libraries (gnutls, lttng-ust...) on every run of the tool: about
+# 40 ms each time, 4x the tool's own start-up.
+LCMOD := $(BUILDDIR)/vvs-libcamera.so
+LCMOD_OBJ := $(patsubst ports/libcamera/%.cpp,$(BUILDDIR)/lcmod/%.o,$(LIBCAMERA_SRC))
+ifeq ($(VVS_WITH_LIBCAMERA),1)
+CLI_EXTRA_LDLIBS += -ldl
+$(CLI): $(LCMOD)
+$(CLI): private CPPFLAGS += -DVVS_WITH_LIBCAMERA
+all: $(LCMOD)
+# clang's UBSan runtime has its C++ half (the port's vptr checks) only when
+# asked for, as the tool is linked as C
+ifeq ($(SAN),1)
+ifneq ($(findstring clang,$(CCNAME)),)
+CLI_EXTRA_LDLIBS += -fsanitize-link-c++-runtime -lstdc++
+endif
+endif
+endif
+$(BUILDDIR)/lcmod/%.o: ports/libcamera/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(CPPFLAGS) $(LIBCAMERA_CFLAGS) $(CXXFLAGS) -fPIC -c $< -o $@
+$(LCMOD): $(LCMOD_OBJ)
+	$(CXX) -shared $(LDFLAGS) $(LCMOD_OBJ) $(LIBCAMERA_LIBS) -o $@
+-include $(LCMOD_OBJ:.o=.d)
+ifeq ($(VVS_WITH_TURBOJPEG),1)
+$(CLI): private CPPFLAGS += -DVVS_WITH_TURBOJPEG
+endif
+ifeq ($(VVS_WITH_PNG),1)
+$(CLI): private CPPFLAGS += -DVVS_WITH_PNG
+endif
+
+# Unit tests of image_io link its libraries.
+$(BUILDDIR)/tests/test_image_io: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
+$(BUILDDIR)/tests/test_image_io: TEST_LIBS += $(IMAGE_IO_LDLIBS)
+
+# Debian packages for PNG input (TEST_PKGS is assigned after the fragments).
+deps-tool:
+	@dpkg-query -W -f='$${Status}' libpng-dev 2>/dev/null | grep -q 'ok installed' || { \
+	  echo "installing: libpng-dev"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libpng-dev >/dev/null; }
+deps-test: deps-tool
+.PHONY: deps-tool
+
+# Fuzz targets of the image decoders and the target specs (tests/fuzz/
+# fuzz_image.c, fuzz_targetspec.c), replayed by `make fuzz-replay` like the
+# parsers' (mk/fuzz.mk, included before this fragment).
+FUZZ_TARGETS += image targetspec
+fuzz-replay: $(BUILDDIR)/fuzz/replay_image $(BUILDDIR)/fuzz/replay_targetspec
+$(BUILDDIR)/fuzz/replay_image: LDLIBS += $(IMAGE_IO_LDLIBS)

@@ -1,0 +1,67 @@
+/* fuzz_image.c - fuzz target of the image decoders (examples/common/image_io.c:
+ * PGM/PPM, and JPEG / PNG through their libraries when built with them).
+ *
+ * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()
+ * replays the files named on the command line.  Invariants: a decoded image
+ * has a size within the limits and every pixel written (MSan / valgrind see
+ * the reads below); a failure leaves no image and says why.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "image_io.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    /* a private copy, so ASan sees any read past the end */
+    uint8_t *bytes = malloc(size ? size : 1);
+    image_grey g;
+    diag d;
+    vvs_err rc;
+    if (!bytes)
+        return 0;
+    if (size)
+        memcpy(bytes, data, size);
+    rc = image_decode(bytes, size, &g, &d);
+    if (rc == VVS_OK) {
+        size_t k, n;
+        unsigned sum = 0;
+        if (!g.data || g.width < 1 || g.height < 1 || g.width > IMAGE_MAX_SIDE ||
+            g.height > IMAGE_MAX_SIDE)
+            abort();
+        n = (size_t)g.width * (size_t)g.height;
+        for (k = 0; k < n; k++)
+            sum += g.data[k];
+        if (sum == 0xFFFFFFFFu) /* keeps the loop */
+            abort();
+        image_free(&g);
+    } else if (g.data || g.width || d.msg[0] == '\0') {
+        abort();
+    }
+    free(bytes);
+    return 0;
+}
+
+#ifndef VVS_LIBFUZZER
+int main(int argc, char **argv)
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        FILE *f = fopen(argv[i], "rb");
+        static uint8_t buf[1 << 20];
+        size_t n;
+        if (!f) {
+            perror(argv[i]);
+            return 1;
+        }
+        n = fread(buf, 1, sizeof buf, f);
+        fclose(f);
+        LLVMFuzzerTestOneInput(buf, n);
+    }
+    printf("fuzz_image: replayed %d input%s\n", argc - 1, argc == 2 ? "" : "s");
+    return 0;
+}
+#endif

@@ -1,0 +1,281 @@
+/* test_track.c - frame-to-frame tracking (examples/common/track.c) on
+ * rendered frames of the synthetic moving target (motion.c).
+ *
+ * Bounds: over TRK_FRAMES frames of the moving 9x6 board at 640x480 (noise
+ * 2 grey levels, blur 0.7 px), one detection then every frame tracked
+ * inside the search window, rotation error <= ROT_DEG and translation error
+ * <= TRANS_MM against the truth, iterations within the budget; a lost
+ * target is re-detected from scratch; a symmetric board (rows + cols even)
+ * and a square circle grid turned through 180 deg keep the ordering that
+ * follows the prediction; bad input is refused.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <math.h>
+#include <string.h>
+#include <cmocka.h>
+#include "testutil.h"
+#include "motion.h"
+#include "track.h"
+
+#define W 640
+#define H 480
+#define TRK_FRAMES 30
+#define ROT_DEG 0.1
+#define TRANS_MM 0.4
+#define ORDER_PX 1.0 /* a corner farther than this from its truth: wrong ordering */
+
+static uint8_t g_img[W * H];
+static int g_emulated;
+static vvs_real g_rwork[VVS_RENDER_WORK_LEN(W)];
+static vvs_real g_twork[TRACK_WORK_LEN(W, 8, 9)];
+static vvs_point g_pts[72], g_tmp[72], g_truth[72];
+static vvs_vec2 g_pred[72];
+
+static vvs_target board(int32_t rows, int32_t cols)
+{
+    vvs_target t;
+    memset(&t, 0, sizeof t);
+    t.type = VVS_TARGET_CHESSBOARD;
+    t.rows = rows;
+    t.cols = cols;
+    t.spacing = VVS_R(0.025);
+    return t;
+}
+
+static vvs_image view(void)
+{
+    vvs_image im;
+    im.data = g_img;
+    im.width = W;
+    im.height = H;
+    im.stride = W;
+    im.pixel_stride = 1;
+    return im;
+}
+
+static void perspective(vvs_camera *cam)
+{
+    vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
+                    VVS_R(240.0));
+    cam->width = W;
+    cam->height = H;
+}
+
+static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_pose *P,
+                        uint64_t seed)
+{
+    vvs_render_opts o;
+    vvs_image_mut out;
+    memset(&o, 0, sizeof o);
+    o.noise_sigma = VVS_R(2.0);
+    o.blur_sigma = VVS_R(0.7);
+    o.seed = seed;
+    out.data = g_img;
+    out.width = W;
+    out.height = H;
+    out.stride = W;
+    assert_int_equal(vvs_render_target(t, cam, P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+                                       g_truth, 72),
+                     VVS_OK);
+}
+
+static void init(tracker *tr, const vvs_target *t, const vvs_camera *cam, const track_opts *o)
+{
+    assert_int_equal(tracker_init(tr, t, cam, o, g_twork, TRACK_WORK_LEN(W, t->rows, t->cols),
+                                  g_pts, g_tmp, g_pred, 72),
+                     VVS_OK);
+}
+
+static void test_sequence(void **state)
+{
+    vvs_target t = board(6, 9);
+    vvs_camera cam;
+    motion_scene sc;
+    tracker tr;
+    vvs_image im = view();
+    double rot_max = 0.0, tr_max = 0.0;
+    uint32_t k, frames = g_emulated ? 8 : TRK_FRAMES;
+    (void)state;
+    perspective(&cam);
+    memset(&sc, 0, sizeof sc);
+    sc.target = t;
+    sc.cam = cam;
+    sc.render.noise_sigma = VVS_R(2.0);
+    sc.render.blur_sigma = VVS_R(0.7);
+    sc.render.seed = 11;
+    sc.work = g_rwork;
+    sc.work_len = VVS_RENDER_WORK_LEN(W);
+    init(&tr, &t, &cam, NULL);
+    for (k = 0; k < frames; k++) {
+        vvs_image_mut out;
+        track_result r;
+        vvs_pose P;
+        vvs_real a, d;
+        out.data = g_img;
+        out.width = W;
+        out.height = H;
+        out.stride = W;
+        assert_int_equal(motion_render(&sc, k, 0, &out), VVS_OK);
+        motion_pose(&sc.motion, &t, &cam, k, &P);
+        assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+        assert_int_equal(r.state, k == 0 ? TRACK_DETECTED : TRACK_TRACKED);
+        if (k > 0) {
+            assert_true(r.windowed);
+            assert_true(r.iterations <= 10);
+            assert_true(r.window[2] - r.window[0] < W || r.window[3] - r.window[1] < H);
+        }
+        assert_non_null(r.pts);
+        vvs_pose_distance(&r.pose, &P, &a, &d);
+        if ((double)a * 57.29577951308232 > rot_max)
+            rot_max = (double)a * 57.29577951308232;
+        if ((double)d * 1e3 > tr_max)
+            tr_max = (double)d * 1e3;
+    }
+    print_message("tracking %d frames: rotation error max %.4f deg, translation max %.4f mm\n",
+                  (int)frames, rot_max, tr_max);
+    assert_true(rot_max <= ROT_DEG);
+    assert_true(tr_max <= TRANS_MM);
+}
+
+static void test_lost_and_found(void **state)
+{
+    vvs_target t = board(6, 9);
+    vvs_camera cam;
+    vvs_vec3 c = {VVS_R(0.1), VVS_R(0.0625), VVS_R(0.0)};
+    vvs_pose P, Q;
+    tracker tr;
+    track_result r;
+    vvs_image im = view();
+    track_opts o;
+    (void)state;
+    perspective(&cam);
+    memset(&o, 0, sizeof o);
+    o.max_iter = 1;
+    init(&tr, &t, &cam, &o);
+    synth_look_at(&c, 0.5, 20.0, 30.0, 0.0, &P);
+    render_pose(&t, &cam, &P, 1);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, TRACK_DETECTED);
+    /* a small move: tracked, within the budget of one iteration */
+    synth_look_at(&c, 0.5, 21.0, 31.0, 0.5, &Q);
+    render_pose(&t, &cam, &Q, 2);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, TRACK_TRACKED);
+    assert_int_equal(r.iterations, 1);
+    /* no board: lost */
+    memset(g_img, 128, sizeof g_img);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_NOT_FOUND);
+    assert_int_equal(r.state, TRACK_LOST);
+    assert_null(r.pts);
+    /* back, far from where it was: found again from scratch */
+    synth_look_at(&c, 0.6, 35.0, 200.0, 40.0, &Q);
+    render_pose(&t, &cam, &Q, 3);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, TRACK_DETECTED);
+    assert_false(r.windowed);
+    /* a jump far outside the window: the whole frame is searched */
+    synth_look_at(&c, 0.5, 20.0, 30.0, 0.0, &P);
+    render_pose(&t, &cam, &P, 4);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_not_equal(r.state, TRACK_LOST);
+    assert_false(r.windowed);
+    /* reset: the next frame is a detection */
+    tracker_reset(&tr);
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, TRACK_DETECTED);
+}
+
+/* A target turned in its plane through 180 deg: the detector's own rule
+ * flips the origin on the way, the tracker keeps the ordering that follows
+ * the prediction. */
+static void turn(const vvs_target *tp)
+{
+    vvs_target t = *tp;
+    vvs_camera cam;
+    vvs_vec3 c, last;
+    tracker tr;
+    vvs_image im = view();
+    int reordered = 0, roll;
+    perspective(&cam);
+    vvs_target_point(&t, t.rows * t.cols - 1, &last);
+    c.x = last.x * VVS_R(0.5);
+    c.y = last.y * VVS_R(0.5);
+    c.z = VVS_R(0.0);
+    init(&tr, &t, &cam, NULL);
+    for (roll = 0; roll <= 180; roll += g_emulated ? 12 : 8) {
+        vvs_pose P;
+        track_result r;
+        int32_t k;
+        double worst = 0.0;
+        synth_look_at(&c, 0.5, 15.0, 60.0, (double)roll, &P);
+        render_pose(&t, &cam, &P, (uint64_t)roll);
+        assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+        assert_true(r.info.symmetric);
+        reordered |= r.reordered;
+        for (k = 0; k < t.rows * t.cols; k++) {
+            double e = hypot((double)(r.pts[k].img.x - g_truth[k].img.x),
+                             (double)(r.pts[k].img.y - g_truth[k].img.y));
+            if (e > worst)
+                worst = e;
+        }
+        assert_true(worst < ORDER_PX);
+    }
+    assert_true(reordered);
+}
+
+static void test_symmetric(void **state)
+{
+    vvs_target t = board(6, 8); /* rows + cols even: a half turn */
+    (void)state;
+    turn(&t);
+    t = board(5, 5); /* square circle grid: quarter turns */
+    t.type = VVS_TARGET_CIRCLES;
+    t.spacing = VVS_R(0.03);
+    turn(&t);
+}
+
+static void test_bad_input(void **state)
+{
+    vvs_target t = board(6, 9), bad = board(1, 9);
+    vvs_camera cam;
+    tracker tr;
+    track_result r;
+    vvs_image im = view();
+    (void)state;
+    perspective(&cam);
+    assert_int_equal(tracker_init(&tr, &bad, &cam, NULL, g_twork, TRACK_WORK_LEN(W, 6, 9), g_pts,
+                                  g_tmp, g_pred, 72),
+                     VVS_ERR_INVALID);
+    assert_int_equal(tracker_init(&tr, &t, &cam, NULL, g_twork, TRACK_WORK_LEN(W, 6, 9), g_pts,
+                                  g_tmp, g_pred, 53),
+                     VVS_ERR_CAPACITY);
+    assert_int_equal(tracker_init(NULL, &t, &cam, NULL, g_twork, 1, g_pts, g_tmp, g_pred, 72),
+                     VVS_ERR_INVALID);
+    init(&tr, &t, &cam, NULL);
+    assert_int_equal(tracker_step(&tr, NULL, 0, &r), VVS_ERR_INVALID);
+    assert_int_equal(r.state, TRACK_LOST);
+    im.stride = W - 1; /* a broken view */
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_INVALID);
+    im = view();
+    assert_int_equal(tracker_step(&tr, &im, 100, &r), VVS_ERR_INVALID); /* buffer too short */
+    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, NULL), VVS_ERR_INVALID);
+    assert_string_equal(track_state_name(TRACK_TRACKED), "tracked");
+    assert_string_equal(track_state_name((track_state)7), "lost");
+}
+
+int main(void)
+{
+    const char *emu = getenv("VVS_TEST_EMULATED");
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sequence),
+        cmocka_unit_test(test_lost_and_found),
+        cmocka_unit_test(test_symmetric),
+        cmocka_unit_test(test_bad_input),
+    };
+    g_emulated = emu && emu[0] == '1';
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
