@@ -167,6 +167,10 @@ help:
 	@echo "make lib       build $(LIB)"
 	@echo "make all       library and the vvs tool"
 	@echo "make install   install headers and library under PREFIX=$(PREFIX)"
+	@echo "make lint      static analysis of the core (cppcheck, clang-tidy, gcc -fanalyzer; double+float), MISRA report"
+	@echo "make fuzz      libFuzzer on the readers, decoders, detectors and solvers (FUZZ_TIME=, FUZZ_RUN=)"
+	@echo "make sizes / make stack / make insn-count   footprint tables (README)"
+	@echo "make bench    instruction ratios against OpenCV and ViSP"
 	@echo "make clean     remove build/"
 
 -include $(CORE_OBJ:.o=.d) $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d)

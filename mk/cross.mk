@@ -40,14 +40,13 @@ endif
 # seconds one test executable may run under qemu-user
 CROSS_TIMEOUT ?= 900
 # Unit tests left out of the cross runs, and why:
-#   test_v4l2  its real-syscall case ioctl()s /dev/null; qemu-user does not
-#              translate V4L2 ioctls and returns ENOSYS where a kernel says
-#              ENOTTY, which the port maps to VVS_ERR_IO, not UNSUPPORTED.
-#              (Drop it from here once the port maps ENOSYS to UNSUPPORTED.)
 #   test_detect_chessboard, test_detect_circles  their rendered sweeps take
 #              minutes under qemu-user (190 s for the chessboard) in each of
-#              the cross configurations; run them with CROSS_SKIP=test_v4l2.
-CROSS_SKIP ?= test_v4l2 test_detect_chessboard test_detect_circles
+#              the cross configurations; run them with CROSS_SKIP=.
+# test_v4l2 runs: its real-syscall case ioctl()s /dev/null, which qemu-user
+# answers with ENOSYS (it does not translate V4L2 ioctls) where a kernel says
+# ENOTTY; the port maps both to VVS_ERR_UNSUPPORTED.
+CROSS_SKIP ?= test_detect_chessboard test_detect_circles
 CROSS_ARMHF_REALS ?= double
 CROSS_TEST_C = $(filter-out $(CROSS_SKIP:%=tests/unit/%.c),$(TEST_C))
 

@@ -5,9 +5,9 @@
 #                             compiler; part of `make check`)
 #   make fuzz-detect FUZZ_DETECT_TIME=60
 #                             libFuzzer + ASan/UBSan with clang, that many
-#                             seconds per detector (needs libclang-rt-14-dev),
-#                             seeded with the checked-in corpus; new inputs
-#                             land in build/fuzz/corpus_<detector>
+#                             seconds per detector (mk/fuzz.mk's `fuzz` with
+#                             FUZZ_RUN=detect_*), seeded with the checked-in
+#                             corpus; new inputs land in build/fuzz/corpus_detect_<detector>
 #   make fuzz-detect-corpus   regenerate the seed corpora with the renderer
 FUZZ_DETECT_TIME ?= 60
 DETECT_FUZZ := chessboard circles
@@ -29,14 +29,9 @@ fuzz-detect-corpus: $(DETECT_FUZZ_REPLAY)
 	  $(BUILDDIR)/fuzz/replay_detect_$$d --make-corpus tests/fuzz/corpus/$$d || exit 1; \
 	done
 
+# the libFuzzer build and run are mk/fuzz.mk's (`make fuzz` runs these too)
 fuzz-detect:
-	@for d in $(DETECT_FUZZ); do \
-	  mkdir -p build/fuzz/corpus_$$d; \
-	  clang -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -DVVS_LIBFUZZER $(VVS_CFLAGS) \
-	    tests/fuzz/fuzz_detect_$$d.c $(VVS_CORE_SRC) -lm -o build/fuzz/fuzz_detect_$$d || exit 1; \
-	  build/fuzz/fuzz_detect_$$d -max_total_time=$(FUZZ_DETECT_TIME) -max_len=300000 \
-	    -timeout=10 build/fuzz/corpus_$$d tests/fuzz/corpus/$$d || exit 1; \
-	done
+	$(MAKE) --no-print-directory fuzz FUZZ_RUN="$(addprefix detect_,$(DETECT_FUZZ))" FUZZ_TIME=$(FUZZ_DETECT_TIME)
 
 CHECK_EXTRA += fuzz-detect-replay
 

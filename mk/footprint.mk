@@ -38,9 +38,10 @@ define fp_rules
 FP_$(1)_CPU := $$(word 1,$$(subst -, ,$(1)))
 FP_$(1)_REAL := $$(word 2,$$(subst -, ,$(1)))
 FP_$(1)_CC := $$(FP_CC_$$(FP_$(1)_CPU))gcc
-FP_$(1)_FLAGS := -std=c99 $$(FP_OPT) $$(FP_CPU_$$(FP_$(1)_CPU)) -Iinclude -Iexamples/firmware \
+FP_$(1)_FLAGS := -std=c99 -MMD -MP $$(FP_OPT) $$(FP_CPU_$$(FP_$(1)_CPU)) -Iinclude -Iexamples/firmware \
                  $$(if $$(filter float,$$(FP_$(1)_REAL)),-DVVS_USE_FLOAT)
 FP_$(1)_OBJ := $$(patsubst ./src/%.c,$(FP_BUILD)/$(1)/src/%.o,$$(VVS_CORE_SRC))
+-include $$(FP_$(1)_OBJ:.o=.d)
 FP_$(1)_APP := $(FP_BUILD)/$(1)/probe_main.o \
                $$(if $$(FP_BARE_$$(FP_$(1)_CPU)),$(FP_BUILD)/$(1)/startup.o $(FP_BUILD)/$(1)/semihost.o)
 FP_$(1)_LD := $$(FP_$(1)_CC) $$(FP_CPU_$$(FP_$(1)_CPU)) $$(if $$(FP_BARE_$$(FP_$(1)_CPU)),$$(FP_BARE_LDFLAGS)) \

@@ -1,29 +1,86 @@
-# fuzz.mk - fuzz targets of the host parsers (.pts, camera YAML).
+# fuzz.mk - fuzz targets: host parsers (.pts, camera YAML), image decoders
+# (with libturbojpeg / libpng when mk/tool.mk finds them), target specs, the
+# solvers; mk/detect.mk adds the detectors.
 #
 #   make fuzz-replay          replay main() over tests/fuzz/corpus (any C compiler; runs in check)
 #   make fuzz FUZZ_TIME=60    libFuzzer + ASan/UBSan with clang, FUZZ_TIME seconds per target
-FUZZ_TARGETS := pts camfile
+#                             (every target: $(FUZZ_ALL)); FUZZ_RUN="solver pts" picks some.
+#                             A crash, leak, UB report or invariant abort fails the run; the
+#                             input lands in $(FUZZ_DIR)/crash_<target>-*, new inputs in
+#                             $(FUZZ_DIR)/corpus_<target>, the log in $(FUZZ_DIR)/<target>.log
+#   make fuzz-short           the same, FUZZ_SHORT_TIME (10) seconds per target (runs in check)
+#   make fuzz-solver-corpus   regenerate tests/fuzz/corpus/solver (seeds checked to solve)
+FUZZ_TARGETS := pts camfile image targetspec solver
 FUZZ_TIME ?= 60
+FUZZ_SHORT_TIME ?= 10
 FUZZ_REPLAY := $(patsubst %,$(BUILDDIR)/fuzz/replay_%,$(FUZZ_TARGETS))
 
 $(BUILDDIR)/fuzz/replay_%: tests/fuzz/fuzz_%.c $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $< $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) -o $@
 
-.PHONY: fuzz fuzz-replay
+.PHONY: fuzz fuzz-replay fuzz-short fuzz-build fuzz-solver-corpus
 fuzz-replay: $(FUZZ_REPLAY)
 	@for t in $(FUZZ_TARGETS); do $(EXEC) $(BUILDDIR)/fuzz/replay_$$t tests/fuzz/corpus/*/* || exit 1; done
 
-fuzz:
-	@mkdir -p build/fuzz
-	@for t in $(FUZZ_TARGETS); do \
-	  clang -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -DVVS_LIBFUZZER $(VVS_CFLAGS) \
-	    -Iexamples/common tests/fuzz/fuzz_$$t.c $(HOST_SRC) $(VVS_CORE_SRC) -lm \
-	    -o build/fuzz/fuzz_$$t || exit 1; \
-	  mkdir -p build/fuzz/corpus_$$t; \
-	  dict=""; [ -f tests/fuzz/$$t.dict ] && dict="-dict=tests/fuzz/$$t.dict"; \
-	  build/fuzz/fuzz_$$t -max_total_time=$(FUZZ_TIME) -max_len=4096 $$dict \
-	    build/fuzz/corpus_$$t tests/fuzz/corpus/$$t || exit 1; \
-	done
+fuzz-solver-corpus: $(BUILDDIR)/fuzz/replay_solver
+	@mkdir -p tests/fuzz/corpus/solver
+	$(BUILDDIR)/fuzz/replay_solver --make-corpus tests/fuzz/corpus/solver
 
-CHECK_EXTRA += fuzz-replay
+# libFuzzer builds: the core and host code are compiled once (instrumented,
+# JPEG/PNG decoders included when the tool has them), each target links them.
+# UBSan does not recover, so undefined behaviour is a finding, not a log line.
+# Recursive (=) variables: tool.mk and detect.mk, included later, extend them.
+FUZZ_CC ?= clang
+FUZZ_DIR ?= build/fuzz$(if $(filter float,$(VVS_REAL)),-float)
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_CFLAGS = -std=c99 -g -O1 $(FUZZ_SAN) -DVVS_LIBFUZZER $(VVS_CFLAGS) -Iexamples/common $(IMAGE_IO_DEFS)
+FUZZ_ALL = $(FUZZ_TARGETS) $(addprefix detect_,$(DETECT_FUZZ))
+FUZZ_RUN ?= $(FUZZ_ALL)
+FUZZ_OBJ = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(VVS_CORE_SRC:./%=%) $(HOST_SRC))
+FUZZ_BIN = $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FUZZ_RUN))
+# per-target seeds and options (default: tests/fuzz/corpus/<target>, 4 KiB inputs)
+FUZZ_SEEDS_detect_chessboard := tests/fuzz/corpus/chessboard
+FUZZ_SEEDS_detect_circles := tests/fuzz/corpus/circles
+FUZZ_OPTS := -max_len=4096 -timeout=10
+FUZZ_OPTS_detect_chessboard := -max_len=300000 -timeout=10
+FUZZ_OPTS_detect_circles := -max_len=300000 -timeout=10
+
+$(FUZZ_DIR)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_DIR)/libfuzzvvs.a: $(FUZZ_OBJ)
+	rm -f $@ && $(AR) rcs $@ $^
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DIR)/libfuzzvvs.a
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer $< $(FUZZ_DIR)/libfuzzvvs.a $(IMAGE_IO_LDLIBS) -lm -o $@
+
+fuzz-build: $(FUZZ_BIN)
+
+# One line per target: libFuzzer's "Done N runs in S second(s)" and the corpus size;
+# every target runs, then any finding fails the goal.
+fuzz: fuzz-build
+	@failed=""; for t in $(FUZZ_RUN); do \
+	  seeds=tests/fuzz/corpus/$$t; \
+	  case $$t in detect_chessboard) seeds="$(FUZZ_SEEDS_detect_chessboard)" o="$(FUZZ_OPTS_detect_chessboard)";; \
+	    detect_circles) seeds="$(FUZZ_SEEDS_detect_circles)" o="$(FUZZ_OPTS_detect_circles)";; \
+	    *) o="$(FUZZ_OPTS)";; esac; \
+	  dict=""; [ -f tests/fuzz/$$t.dict ] && dict="-dict=tests/fuzz/$$t.dict"; \
+	  mkdir -p $(FUZZ_DIR)/corpus_$$t; \
+	  if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_TIME) $$o $$dict \
+	      -artifact_prefix=$(FUZZ_DIR)/crash_$$t- $(FUZZ_DIR)/corpus_$$t $$seeds \
+	      > $(FUZZ_DIR)/$$t.log 2>&1; then \
+	    tail -n 60 $(FUZZ_DIR)/$$t.log; echo "fuzz $$t: FAILED (log $(FUZZ_DIR)/$$t.log)"; \
+	    failed="$$failed $$t"; continue; \
+	  fi; \
+	  echo "fuzz $$t: $$(grep -a '^Done' $(FUZZ_DIR)/$$t.log | tail -n 1), corpus $$(ls $(FUZZ_DIR)/corpus_$$t | wc -l) files"; \
+	done; \
+	[ -z "$$failed" ] || { echo "fuzz: findings in:$$failed"; exit 1; }
+
+fuzz-short:
+	$(MAKE) --no-print-directory fuzz FUZZ_TIME=$(FUZZ_SHORT_TIME)
+
+-include $(FUZZ_OBJ:.o=.d)
+
+CHECK_EXTRA += fuzz-replay fuzz-short
+# -fsanitize=fuzzer needs clang's runtime (not pulled in by clang on Debian 12)
+TEST_PKGS += libclang-rt-14-dev

@@ -43,9 +43,10 @@ $(foreach t,$(INSN_FW_TARGETS),$(INSN_BUILD)/$(t).txt): $(INSN_BUILD)/%.txt: $(I
 define insn_linux
 INSN_$(1)_CPU := $$(word 1,$$(subst -, ,$(1)))
 INSN_$(1)_CC := $$(INSN_CC_$$(INSN_$(1)_CPU))
-INSN_$(1)_FLAGS := -std=c99 -O2 -g -ffp-contract=off -fno-math-errno -Iinclude -Iexamples/firmware \
+INSN_$(1)_FLAGS := -std=c99 -MMD -MP -O2 -g -ffp-contract=off -fno-math-errno -Iinclude -Iexamples/firmware \
                    $$(if $$(filter float,$$(word 2,$$(subst -, ,$(1)))),-DVVS_USE_FLOAT)
 INSN_$(1)_OBJ := $$(patsubst ./src/%.c,$(INSN_BUILD)/$(1)/src/%.o,$$(VVS_CORE_SRC))
+-include $$(INSN_$(1)_OBJ:.o=.d)
 $(INSN_BUILD)/$(1)/src/%.o: src/%.c
 	@mkdir -p $$(dir $$@)
 	$$(INSN_$(1)_CC) $$(INSN_$(1)_FLAGS) -c $$< -o $$@

@@ -80,9 +80,7 @@ deps-tool:
 deps-test: deps-tool
 .PHONY: deps-tool
 
-# Fuzz targets of the image decoders and the target specs (tests/fuzz/
-# fuzz_image.c, fuzz_targetspec.c), replayed by `make fuzz-replay` like the
-# parsers' (mk/fuzz.mk, included before this fragment).
-FUZZ_TARGETS += image targetspec
-fuzz-replay: $(BUILDDIR)/fuzz/replay_image $(BUILDDIR)/fuzz/replay_targetspec
+# The fuzz targets of the image decoders and the target specs (tests/fuzz/
+# fuzz_image.c, fuzz_targetspec.c) are listed in mk/fuzz.mk; the decoders'
+# libraries are this fragment's.
 $(BUILDDIR)/fuzz/replay_image: LDLIBS += $(IMAGE_IO_LDLIBS)

@@ -11,16 +11,17 @@
 static vvs_err check_views(const vvs_view *views, int32_t nviews)
 {
     int32_t v;
-    vvs_err e;
-    if (!views)
+    if (!views || nviews < 0)
         return VVS_ERR_INVALID;
     if (nviews < 1)
         return VVS_ERR_TOO_FEW_POINTS;
     if (nviews > VVS_MAX_VIEWS)
         return VVS_ERR_CAPACITY;
-    for (v = 0; v < nviews; v++)
-        if ((e = vvs__check_points(views[v].pts, views[v].n)) != VVS_OK)
+    for (v = 0; v < nviews; v++) {
+        vvs_err e = vvs__check_points(views[v].pts, views[v].n);
+        if (e != VVS_OK)
             return e;
+    }
     return VVS_OK;
 }
 
@@ -100,9 +101,11 @@ vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, v
             return e;
     } else {
         vvs_real P[3][4];
-        int32_t best = 0;
+        int32_t best = 0, pl;
+        /* the largest non-planar view (view 0 is one): the DLT needs depth */
         for (v = 1; v < nviews; v++)
-            if (views[v].n > views[best].n)
+            if (views[v].n > views[best].n &&
+                vvs__object_frame(views[v].pts, views[v].n, &Q, &ctr, &pl) == VVS_OK && !pl)
                 best = v;
         if ((e = vvs__dlt(views[best].pts, views[best].n, NULL, P)) != VVS_OK)
             return e;
@@ -117,7 +120,7 @@ vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, v
     c.p[VVS_P_PY] = K[1];
     c.p[VVS_P_U0] = K[2];
     c.p[VVS_P_V0] = K[3];
-    if ((e = vvs_camera_check(&c)) != VVS_OK)
+    if (vvs_camera_check(&c) != VVS_OK)
         return VVS_ERR_DEGENERATE;
     for (v = 0; v < nviews; v++)
         if ((e = view_pose(&c, &views[v], &poses[v])) != VVS_OK)
@@ -160,8 +163,8 @@ vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vv
     for (i = 0; i < np; i++)
         if (o.fix & (1u << i))
             c.p[i] = cam->p[i];
-    if (vvs_camera_check(&c) != VVS_OK)
-        return VVS_ERR_INVALID;
+    if ((e = vvs_camera_check(&c)) != VVS_OK)
+        return e; /* a held parameter NaN / Inf, or px, py <= 0 */
     for (i = 4; i < np; i++)
         dist_mask |= 1u << i;
     /* stage 1: distortion held at its initial value (robust start) */

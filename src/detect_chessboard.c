@@ -76,6 +76,8 @@ static const int8_t resp_ring[16][2] = {
 /* Workspace carving: each region is rounded up to the alignment of a real. */
 static size_t align_up(size_t n)
 {
+    /* the larger of the two: equal in float, so both arms are alike there */
+    /* cppcheck-suppress duplicateValueTernary */
     size_t a = sizeof(vvs_real) > sizeof(int32_t) ? sizeof(vvs_real) : sizeof(int32_t);
     return (n + a - 1) / a * a;
 }
@@ -123,7 +125,7 @@ static void lattice_row(const det *d, int32_t y, const ptrdiff_t *off, uint8_t *
     const dm_view *v = &d->v;
     const uint8_t *row = v->p + (ptrdiff_t)y * v->rs;
     int32_t x, pre = d->min_contrast;
-    memset(act, 0, (size_t)(v->w / 2 + 2));
+    memset(act, 0, (size_t)(v->w / 2) + 2u);
     span[0] = v->w;
     span[1] = -1;
     if (y < RESP_R || y >= v->h - RESP_R)
@@ -138,7 +140,16 @@ static void lattice_row(const det *d, int32_t y, const ptrdiff_t *off, uint8_t *
 }
 
 /* Full ChESS response at one pixel: SR - DR - 16 |ring mean - local mean|
- * (Bennett & Lasenby), kept when >= 2 min_contrast, else 0. */
+ * (Bennett & Lasenby), kept when >= 2 min_contrast, else 0.
+ * gcc 12's -fanalyzer does not follow the two loops that fill i[] (even
+ * then odd samples) and takes every later read of i[] as uninitialised: a
+ * false positive, silenced for this function only. */
+#if defined(__GNUC__) && !defined(__clang__)
+#if __GNUC__ >= 10
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wanalyzer-use-of-uninitialized-value"
+#endif
+#endif
 static int32_t chess(const det *d, const uint8_t *b, const ptrdiff_t *off)
 {
     const dm_view *v = &d->v;
@@ -165,6 +176,11 @@ static int32_t chess(const det *d, const uint8_t *b, const ptrdiff_t *off)
     r = sr - dr - mr;
     return r >= 2 * d->min_contrast ? r : 0;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#if __GNUC__ >= 10
+#pragma GCC diagnostic pop
+#endif
+#endif
 
 /* Response of row y at the pixels next (Chebyshev distance 1) to an active
  * lattice point of rows la / lb (the lattice rows around y); writes only
@@ -420,7 +436,7 @@ static void scan(det *d)
     d->nc = 0;
     lattice_row(d, 0, off, lat[0], span[0]);
     for (y = 0; y < h + NMS_R; y++) {
-        int32_t slot = y % VVS__CB_RESP_ROWS, yc = y - NMS_R, x;
+        int32_t slot = y % VVS__CB_RESP_ROWS, yc = y - NMS_R;
         int32_t *line = d->resp + (size_t)slot * (size_t)w;
         /* clear what this slot held, then fill it with row y */
         if (lo[slot] <= hi[slot])
@@ -442,7 +458,7 @@ static void scan(det *d)
             int32_t cs = yc % VVS__CB_RESP_ROWS;
             const int32_t *lc = resp_line(d, yc);
             int32_t x0 = lo[cs] > BORDER ? lo[cs] : BORDER;
-            int32_t x1 = hi[cs] < w - BORDER - 1 ? hi[cs] : w - BORDER - 1;
+            int32_t x1 = hi[cs] < w - BORDER - 1 ? hi[cs] : w - BORDER - 1, x;
             for (x = x0; x <= x1; x++) {
                 int32_t v = lc[x], dy, dx, ismax = 1;
                 if (v <= 0)
@@ -493,7 +509,10 @@ static void dedupe(det *d)
             dx = d->c[i].x - d->c[j].x;
             dy = d->c[i].y - d->c[j].y;
             if (dx * dx + dy * dy < MIN_DIST * MIN_DIST &&
-                (d->c[j].resp > d->c[i].resp || (d->c[j].resp == d->c[i].resp && j < i)))
+                (d->c[j].resp > d->c[i].resp ||
+                 /* j < i: the tie-break of equal responses, not a bound */
+                 /* cppcheck-suppress arrayIndexThenCheck */
+                 (d->c[j].resp == d->c[i].resp && j < i)))
                 keep = 0;
         }
         d->queue[i] = keep;

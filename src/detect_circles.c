@@ -240,7 +240,7 @@ static void components(cdet *d)
     d->nlab = 0;
     for (y = 0; y < h; y++) {
         int32_t ylo = y - R < 0 ? 0 : y - R, yhi = y + R >= h ? h - 1 : y + R;
-        int32_t nrow = yhi - ylo + 1, sum = 0, xl, xr, in = 0, p, np2;
+        int32_t nrow = yhi - ylo + 1, sum = 0, in = 0, p, np2;
         const uint8_t *row = v->p + (ptrdiff_t)y * v->rs;
         acc *tmp;
         run *rt;
@@ -258,8 +258,7 @@ static void components(cdet *d)
             sum += d->colsum[x];
         for (x = 0; x < w; x++) {
             int32_t cnt, dark, I = row[(ptrdiff_t)x * v->ps];
-            xl = x - R < 0 ? 0 : x - R;
-            xr = x + R >= w ? w - 1 : x + R;
+            int32_t xl = x - R < 0 ? 0 : x - R, xr = x + R >= w ? w - 1 : x + R;
             if (x > 0) {
                 if (x + R < w)
                     sum += d->colsum[x + R];
@@ -676,6 +675,8 @@ static int32_t pick_seed(const cdet *d)
 
 static size_t align_up(size_t n)
 {
+    /* the larger of the two: equal in double, so both arms are alike there */
+    /* cppcheck-suppress duplicateValueTernary */
     size_t a = sizeof(vvs_real) > sizeof(int64_t) ? sizeof(vvs_real) : sizeof(int64_t);
     return (n + a - 1) / a * a;
 }

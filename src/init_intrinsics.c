@@ -36,10 +36,13 @@ void vvs__zhang_add(vvs__zhang_acc *z, vvs_real Hp[3][3])
         H[1][k] = (Hp[1][k] - z->cv * Hp[2][k]) / z->s;
         H[2][k] = Hp[2][k];
     }
-    {   /* scale H' to unit norm so views weigh alike */
+    {   /* scale H' so views weigh alike: by its first two columns, the
+         * only ones the constraints use (the third grows with the target's
+         * distance in its own units, and its weight underflowed them in
+         * float for a 1e15 m target) */
         vvs_real n = VVS_R(0.0);
         for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
+            for (k = 0; k < 2; k++)
                 n += H[j][k] * H[j][k];
         n = vvs__sqrt(n);
         if (!(n > VVS_R(0.0)))

@@ -17,7 +17,7 @@
 
 vvs_err vvs__object_frame(const vvs_point *pts, int32_t n, vvs_mat3 *Q, vvs_vec3 *c, int32_t *planar)
 {
-    vvs_real S[9], w[3], V[9], m[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)};
+    vvs_real S[9], w[3], V[9], m[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, sc = VVS_R(0.0);
     int32_t i, j, k;
     vvs_mat3 q;
     for (i = 0; i < n; i++) {
@@ -27,12 +27,24 @@ vvs_err vvs__object_frame(const vvs_point *pts, int32_t n, vvs_mat3 *Q, vvs_vec3
     }
     for (k = 0; k < 3; k++)
         m[k] /= (vvs_real)n;
+    /* the scatter of the points scaled by their largest offset: its
+     * squares neither overflow nor underflow (1e15 m or 1e-15 m in float) */
+    for (i = 0; i < n; i++) {
+        sc = vvs__max(sc, vvs__fabs(pts[i].obj.x - m[0]));
+        sc = vvs__max(sc, vvs__fabs(pts[i].obj.y - m[1]));
+        sc = vvs__max(sc, vvs__fabs(pts[i].obj.z - m[2]));
+    }
+    if (!vvs__finite(sc) || !vvs__finite(m[0] + m[1] + m[2]))
+        return VVS_ERR_NONFINITE;
+    if (!(sc > VVS_R(0.0)))
+        return VVS_ERR_DEGENERATE;
+    sc = VVS_R(1.0) / sc;
     memset(S, 0, sizeof S);
     for (i = 0; i < n; i++) {
         vvs_real d[3];
-        d[0] = pts[i].obj.x - m[0];
-        d[1] = pts[i].obj.y - m[1];
-        d[2] = pts[i].obj.z - m[2];
+        d[0] = (pts[i].obj.x - m[0]) * sc;
+        d[1] = (pts[i].obj.y - m[1]) * sc;
+        d[2] = (pts[i].obj.z - m[2]) * sc;
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
                 S[j * 3 + k] += d[j] * d[k];
@@ -74,6 +86,9 @@ static vvs_err image_point(const vvs_camera *cam, const vvs_point *p, vvs_real *
 
 static void plane_point(const vvs_point *p, const vvs_mat3 *Q, const vvs_vec3 *c, vvs_real *a, vvs_real *b)
 {
+    /* c is NULL only with Q NULL (vvs__dlt), when normalisations() does not
+     * call this: cppcheck's whole-program pass does not pair them */
+    /* cppcheck-suppress ctunullpointer */
     vvs_real dx = p->obj.x - c->x, dy = p->obj.y - c->y, dz = p->obj.z - c->z;
     *a = Q->m[0][0] * dx + Q->m[0][1] * dy + Q->m[0][2] * dz;
     *b = Q->m[1][0] * dx + Q->m[1][1] * dy + Q->m[1][2] * dz;

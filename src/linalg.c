@@ -162,7 +162,9 @@ vvs_real vvs__scaled_cond_inv(int32_t n, const vvs_real *a, const vvs_real *ainv
     for (j = 0; j < n; j++) {
         vvs_real ca = VVS_R(0.0), ci = VVS_R(0.0);
         for (i = 0; i < n; i++) {
-            vvs_real dij = vvs__sqrt(a[i * n + i] * a[j * n + j]);
+            /* not sqrt(a_ii a_jj): the product under- or overflows in float
+             * when the columns' scales differ by ~1e20 (a 1e15 m scene) */
+            vvs_real dij = vvs__sqrt(a[i * n + i]) * vvs__sqrt(a[j * n + j]);
             ca += vvs__fabs(a[i * n + j]) / dij;
             ci += vvs__fabs(ainv[i * n + j]) * dij;
         }
@@ -206,7 +208,7 @@ vvs_err vvs__mat3_nearest_rotation(const vvs_mat3 *m, vvs_mat3 *r)
      * R = M V S^-1 V^T.  Reflections are refused (det <= 0). */
     vvs_real a[9], w[3], v[9];
     vvs_mat3 out;
-    int32_t i, j, k;
+    int32_t i, j;
     vvs_real det = vvs__mat3_det(m);
     if (!vvs__finite(det))
         return VVS_ERR_NONFINITE;
@@ -223,6 +225,7 @@ vvs_err vvs__mat3_nearest_rotation(const vvs_mat3 *m, vvs_mat3 *r)
         for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++) {
                 vvs_real s = VVS_R(0.0);
+                int32_t k;
                 for (k = 0; k < 3; k++)
                     s += v[i * 3 + k] * v[j * 3 + k] / vvs__sqrt(w[k]);
                 p[i * 3 + j] = s;
@@ -230,6 +233,40 @@ vvs_err vvs__mat3_nearest_rotation(const vvs_mat3 *m, vvs_mat3 *r)
         for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++)
                 out.m[i][j] = m->m[i][0] * p[0 * 3 + j] + m->m[i][1] * p[1 * 3 + j] + m->m[i][2] * p[2 * 3 + j];
+    }
+    {
+        /* M^T M squares M's condition, so for an ill-conditioned M (a
+         * homography of a nearly degenerate image) the factor above is
+         * only roughly orthonormal: Newton's polar iteration
+         * X <- (X + X^-T) / 2 polishes it (quadratic from there) */
+        int32_t it;
+        vvs_real dev = VVS_R(0.0);
+        for (it = 0; it < 8; it++) {
+            vvs_real d = vvs__mat3_det(&out), step = VVS_R(0.0);
+            vvs_mat3 nx;
+            if (!(d > VVS_R(0.0)))
+                return VVS_ERR_DEGENERATE;
+            for (j = 0; j < 3; j++) {
+                /* column j of X^-T: cross product of the other two columns */
+                int32_t a1 = (j + 1) % 3, a2 = (j + 2) % 3;
+                for (i = 0; i < 3; i++) {
+                    int32_t b1 = (i + 1) % 3, b2 = (i + 2) % 3;
+                    vvs_real c = out.m[b1][a1] * out.m[b2][a2] - out.m[b2][a1] * out.m[b1][a2];
+                    nx.m[i][j] = VVS_R(0.5) * (out.m[i][j] + c / d);
+                    step = vvs__max(step, vvs__fabs(nx.m[i][j] - out.m[i][j]));
+                }
+            }
+            out = nx;
+            if (step <= VVS_R(4.0) * VVS_EPS)
+                break;
+        }
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                vvs_real s = out.m[0][i] * out.m[0][j] + out.m[1][i] * out.m[1][j] + out.m[2][i] * out.m[2][j];
+                dev = vvs__max(dev, vvs__fabs(s - (i == j ? VVS_R(1.0) : VVS_R(0.0))));
+            }
+        if (!(dev <= VVS_R(64.0) * VVS_EPS))
+            return VVS_ERR_DEGENERATE;
     }
     *r = out;
     return VVS_OK;

@@ -32,17 +32,16 @@ void vvs_rotvec_to_mat(const vvs_vec3 *r, vvs_mat3 *R)
 vvs_err vvs_mat_to_rotvec(const vvs_mat3 *Rm, vvs_vec3 *r)
 {
     const vvs_real(*m)[3] = Rm->m;
-    vvs_real tr, c, s, th, k;
+    vvs_real tr, c, s, th;
     vvs_real sx, sy, sz;
     int32_t i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            if (!vvs__finite(m[i][j]))
-                return VVS_ERR_NONFINITE;
-    /* orthonormality check: R^T R = I within 1e-3 (float tolerant) */
+    /* orthonormality check: R^T R = I within 1e-3 (float tolerant); a NaN
+     * or Inf anywhere reaches the diagonal of R^T R */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             vvs_real d = m[0][i] * m[0][j] + m[1][i] * m[1][j] + m[2][i] * m[2][j];
+            if (!vvs__finite(d))
+                return VVS_ERR_NONFINITE;
             if (vvs__fabs(d - (i == j ? VVS_R(1.0) : VVS_R(0.0))) > VVS_R(1e-3))
                 return VVS_ERR_INVALID;
         }
@@ -57,7 +56,7 @@ vvs_err vvs_mat_to_rotvec(const vvs_mat3 *Rm, vvs_vec3 *r)
     th = vvs__atan2(s, c);
     if (c > VVS_R(-0.99)) {
         /* away from pi: r = theta / (2 sin theta) * vee(R - R^T) */
-        k = s < VVS_EPS ? VVS_R(0.5) + th * th / VVS_R(12.0) : VVS_R(0.5) * th / s;
+        vvs_real k = s < VVS_EPS ? VVS_R(0.5) + th * th / VVS_R(12.0) : VVS_R(0.5) * th / s;
         r->x = k * sx;
         r->y = k * sy;
         r->z = k * sz;
@@ -122,12 +121,12 @@ vvs_err vvs_pose_to_vec(const vvs_pose *pose, vvs_real v[6])
     return VVS_OK;
 }
 
-void vvs_pose_apply(const vvs_pose *p, const vvs_vec3 *X, vvs_vec3 *Y)
+void vvs_pose_apply(const vvs_pose *pose, const vvs_vec3 *Xo, vvs_vec3 *Xc)
 {
-    vvs_real x = X->x, y = X->y, z = X->z;
-    Y->x = p->R.m[0][0] * x + p->R.m[0][1] * y + p->R.m[0][2] * z + p->t.x;
-    Y->y = p->R.m[1][0] * x + p->R.m[1][1] * y + p->R.m[1][2] * z + p->t.y;
-    Y->z = p->R.m[2][0] * x + p->R.m[2][1] * y + p->R.m[2][2] * z + p->t.z;
+    vvs_real x = Xo->x, y = Xo->y, z = Xo->z;
+    Xc->x = pose->R.m[0][0] * x + pose->R.m[0][1] * y + pose->R.m[0][2] * z + pose->t.x;
+    Xc->y = pose->R.m[1][0] * x + pose->R.m[1][1] * y + pose->R.m[1][2] * z + pose->t.y;
+    Xc->z = pose->R.m[2][0] * x + pose->R.m[2][1] * y + pose->R.m[2][2] * z + pose->t.z;
 }
 
 void vvs_pose_compose(const vvs_pose *a, const vvs_pose *b, vvs_pose *out)
@@ -198,9 +197,12 @@ static void orthonormalise(vvs_mat3 *R)
 
 void vvs_pose_move_camera(vvs_pose *cMo, const vvs_real V[6])
 {
-    vvs_pose e, ei;
-    vvs_pose_exp(V, &e);
-    vvs_pose_inverse(&e, &ei);
+    vvs_pose ei;
+    vvs_real mV[6];
+    int32_t j;
+    for (j = 0; j < 6; j++)
+        mV[j] = -V[j]; /* exp(V)^-1 = exp(-V) */
+    vvs_pose_exp(mV, &ei);
     vvs_pose_compose(&ei, cMo, cMo);
     orthonormalise(&cMo->R);
 }

@@ -1,11 +1,10 @@
 /* solve_pose.c - pose with known intrinsics and one-image calibration: the
- * one-view case of the VVS engine, with its workspace on the stack. */
+ * one-view cases of the VVS engines, with their workspace on the stack. */
 #include <string.h>
 #include "vvs/pose.h"
 #include "solver.h"
 #include "vmath.h"
 
-#define POSE_WORK_LEN (2 * (12 + 36 + 6 + 3))
 #define SINGLE_WORK_LEN (2 * (12 + 36 + 6 * VVS_CAM_MAX_PARAMS + 6 + 3) + \
                          2 * (VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS + VVS_CAM_MAX_PARAMS))
 
@@ -21,15 +20,7 @@ static vvs_err check_pose(const vvs_pose *p)
 static vvs_err pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
                           const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep)
 {
-    vvs_real work[POSE_WORK_LEN];
-    vvs__fmap fm;
-    vvs_camera c;
-    vvs_view view;
-    memset(&fm, 0, sizeof fm); /* no free intrinsics */
-    c = *cam;
-    view.pts = pts;
-    view.n = n;
-    return vvs__engine(&c, &fm, &view, 1, pose, opts, work, POSE_WORK_LEN, rep, NULL);
+    return vvs__pose_engine(cam, pts, n, pose, opts, rep);
 }
 
 vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
@@ -84,12 +75,12 @@ vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
         vvs__fmap fs;
         uint32_t dist = 0u;
         int32_t i, np = vvs_model_nparams(c.model);
-        vvs_camera cs = c;
+        vvs_camera cs;
         vvs_pose ps = p;
         os.budget_ok = 1;
         /* stage 1: the pose alone */
-        memset(&fs, 0, sizeof fs);
-        e = vvs__engine(&cs, &fs, &view, 1, &ps, &os, work, SINGLE_WORK_LEN, &r, NULL);
+        memset(&r, 0, sizeof r);
+        e = vvs__pose_engine(&c, pts, n, &ps, &os, &r);
         if (r.initial_mean_px > VVS_R(0.0)) {
             staged = 1;
             initial = r.initial_mean_px;
@@ -104,6 +95,7 @@ vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
             vvs__fmap_build(&c, o.fix | dist, o.tie_aspect, &fs) == VVS_OK && fs.nf > 0) {
             cs = c;
             ps = p;
+            memset(&r, 0, sizeof r);
             e = vvs__engine(&cs, &fs, &view, 1, &ps, &os, work, SINGLE_WORK_LEN, &r, NULL);
             spent += r.iterations;
             if (e == VVS_OK) {
@@ -172,6 +164,7 @@ vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n
     vvs_real amb = VVS_R(0.0);
     if (rep)
         memset(rep, 0, sizeof *rep);
+    memset(r, 0, sizeof r); /* the engine leaves a report alone on early errors */
     if (!pose)
         return VVS_ERR_INVALID;
     e = vvs_pose_init(cam, pts, n, &cand[0], &cand[1], &planar);

@@ -14,26 +14,10 @@
 #include "linalg.h"
 #include "vmath.h"
 #include "init.h"
+#include "lm.h"
 
-/* Initial damping: small, so a good guess (tracking) gets Gauss-Newton
- * steps at once; a bad one costs a few refused steps. */
-#define MU0 VVS_R(1e-5)
 #define BANK_LEN(nf) (12 + 36 + 6 * (nf) + 6 + 3)
 #define SHARED_LEN(nf) ((nf) * (nf) + (nf))
-
-#ifdef VVS_USE_FLOAT
-#define TOL_DEFAULT 1e-6f  /* px^2, change of E */
-#define RTOL 1e-5f         /* relative change of E (pose) */
-#define RTOL_CALIB 1e-6f   /* ... with intrinsics: flatter valleys */
-#define EABS 1e-9f         /* px^2: E at the rounding floor */
-#define COND_MAX 1e6f      /* scaled condition beyond which sigma is noise */
-#else
-#define TOL_DEFAULT 1e-8
-#define RTOL 1e-10
-#define RTOL_CALIB 1e-13
-#define EABS 1e-26
-#define COND_MAX 1e13
-#endif
 
 size_t vvs__engine_work_len(int32_t nv, int32_t nf)
 {
@@ -53,8 +37,8 @@ static bank_view bank_at(vvs_real *work, int32_t nf, int32_t v, int32_t b)
     r.pose = (vvs_pose *)(void *)p;
     r.A = p + 12;
     r.B = p + 48;
-    r.g = p + 48 + 6 * nf;
-    r.s = (vvs__sums *)(void *)(p + 54 + 6 * nf);
+    r.g = p + 48 + (size_t)6 * (size_t)nf;
+    r.s = (vvs__sums *)(void *)(p + 54 + (size_t)6 * (size_t)nf);
     return r;
 }
 
@@ -68,7 +52,7 @@ static vvs_err accumulate_all(const vvs_camera *cam, const vvs__fmap *fm, const 
                               int32_t nv, vvs_real *work, int32_t b, int full, vvs_real *ssr)
 {
     int32_t nf = fm->nf, v;
-    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + nf * nf, total = VVS_R(0.0);
+    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + (size_t)nf * (size_t)nf, total = VVS_R(0.0);
     memset(C, 0, (size_t)SHARED_LEN(nf) * sizeof *C);
     for (v = 0; v < nv; v++) {
         bank_view bv = bank_at(work, nf, v, b);
@@ -101,12 +85,21 @@ static vvs_err factor_block(const bank_view *bv, vvs_real mu, vvs_real L[36])
     return vvs__chol(6, L, 6);
 }
 
+/* gcc 12's -fanalyzer loses nf across the two loops below (it explores
+ * j < nf with the inner k loop empty) and takes S's diagonal as
+ * uninitialised: a false positive, silenced for this function only. */
+#if defined(__GNUC__) && !defined(__clang__)
+#if __GNUC__ >= 10
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wanalyzer-use-of-uninitialized-value"
+#endif
+#endif
 /* Reduced (Schur) system S dxi = r of the intrinsics at damping mu, factored
  * into S.  (step() and finish() refactor the view blocks as they need them.) */
 static vvs_err reduced_system(vvs_real *work, int32_t nv, int32_t nf, int32_t b, vvs_real mu,
                               vvs_real *S, vvs_real *r)
 {
-    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + nf * nf;
+    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + (size_t)nf * (size_t)nf;
     int32_t v, j, k, i;
     for (j = 0; j < nf; j++) {
         for (k = 0; k < nf; k++)
@@ -145,6 +138,11 @@ static vvs_err reduced_system(vvs_real *work, int32_t nv, int32_t nf, int32_t b,
     }
     return vvs__chol(nf, S, nf);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#if __GNUC__ >= 10
+#pragma GCC diagnostic pop
+#endif
+#endif
 
 /* The damped step: intrinsics dxi (nf) and per-view twists written into
  * bank (1 - b)'s pose slots as trial poses cMo <- exp(gain h)^-1 cMo.
@@ -152,11 +150,11 @@ static vvs_err reduced_system(vvs_real *work, int32_t nv, int32_t nf, int32_t b,
 static vvs_err step(vvs_real *work, int32_t nv, int32_t nf, int32_t b, vvs_real mu, vvs_real gain,
                     vvs_real *dxi, vvs_real *pred, vvs_real *hmax)
 {
-    vvs_real S[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
-    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + nf * nf;
+    vvs_real *C = shared_at(work, nv, nf, b), *gi = C + (size_t)nf * (size_t)nf;
     vvs_real p = VVS_R(0.0), hm = VVS_R(0.0);
     int32_t v, j, k;
     if (nf > 0) {
+        vvs_real S[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
         vvs_err e = reduced_system(work, nv, nf, b, mu, S, dxi);
         if (e != VVS_OK)
             return e;
@@ -208,84 +206,16 @@ static void apply_intrinsics(const vvs_camera *cur, const vvs__fmap *fm, const v
         out->p[VVS_P_PY] = fm->ratio * out->p[VVS_P_PX];
 }
 
-/* d[t, r] / d[v, w] of the update cMo <- exp(V)^-1 cMo at V = 0. */
-static void twist_to_vec_jacobian(const vvs_pose *pose, vvs_real M[6][6])
-{
-    vvs_real pv[6], th2, c, rx[3][3], rx2[3][3];
-    int32_t i, j, k;
-    memset(M, 0, 36 * sizeof(vvs_real));
-    if (vvs_pose_to_vec(pose, pv) != VVS_OK)
-        return;
-    /* dt/dv = -I, dt/dw = [t]x */
-    for (i = 0; i < 3; i++)
-        M[i][i] = VVS_R(-1.0);
-    M[0][4] = -pv[2];
-    M[0][5] = pv[1];
-    M[1][3] = pv[2];
-    M[1][5] = -pv[0];
-    M[2][3] = -pv[1];
-    M[2][4] = pv[0];
-    /* dr/dw = -Jl^-1(r) = -(I - [r]x / 2 + c [r]x^2) */
-    th2 = pv[3] * pv[3] + pv[4] * pv[4] + pv[5] * pv[5];
-    if (th2 < VVS_R(1e-6)) {
-        c = VVS_R(1.0) / VVS_R(12.0);
-    } else {
-        vvs_real th = vvs__sqrt(th2);
-        c = VVS_R(1.0) / th2 - (VVS_R(1.0) + vvs__cos(th)) / (VVS_R(2.0) * th * vvs__sin(th));
-    }
-    memset(rx, 0, sizeof rx);
-    rx[0][1] = -pv[5];
-    rx[0][2] = pv[4];
-    rx[1][0] = pv[5];
-    rx[1][2] = -pv[3];
-    rx[2][0] = -pv[4];
-    rx[2][1] = pv[3];
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            rx2[i][j] = VVS_R(0.0);
-            for (k = 0; k < 3; k++)
-                rx2[i][j] += rx[i][k] * rx[k][j];
-        }
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            M[3 + i][3 + j] = -((i == j ? VVS_R(1.0) : VVS_R(0.0)) - VVS_R(0.5) * rx[i][j] + c * rx2[i][j]);
-}
-
-static void pose_stddev(const vvs_pose *pose, const vvs_real cov[36], vvs_real sd[6])
-{
-    vvs_real M[6][6];
-    int32_t i, j, k;
-    twist_to_vec_jacobian(pose, M);
-    for (i = 0; i < 6; i++) {
-        vvs_real s = VVS_R(0.0);
-        for (j = 0; j < 6; j++)
-            for (k = 0; k < 6; k++)
-                s += M[i][j] * cov[j * 6 + k] * M[i][k];
-        sd[i] = vvs__sqrt(vvs__max(s, VVS_R(0.0)));
-    }
-}
-
-static void fill_stats(vvs_err_stats *st, int32_t n, const vvs__sums *s)
-{
-    vvs_real mean = s->sum_e / (vvs_real)n, ms = s->ssr / (vvs_real)n;
-    st->n = n;
-    st->mean_px = mean;
-    st->rms_px = vvs__sqrt(ms);
-    st->std_px = vvs__sqrt(vvs__max(ms - mean * mean, VVS_R(0.0)));
-    st->max_px = s->max_e;
-}
-
 /* Covariances, conditioning and statistics at the accepted bank b. */
 static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const vvs__fmap *fm,
                       int32_t b, int32_t N, vvs_report *rep, vvs_view_report *vrep)
 {
     int32_t nf = fm->nf, v, j, k, i;
-    vvs_real S[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS], r[VVS_CAM_MAX_PARAMS];
+    vvs_real S[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
     vvs_real Sinv[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
     vvs_real ssr = VVS_R(0.0), sum_e = VVS_R(0.0), max_e = VVS_R(0.0), sigma2, cond = VVS_R(1.0);
     int32_t dof = 2 * N - (6 * nv + nf);
     vvs__sums tot;
-    vvs_err e;
 
     for (v = 0; v < nv; v++) {
         bank_view bv = bank_at(work, nf, v, b);
@@ -296,8 +226,8 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
     sigma2 = dof > 0 ? ssr / (vvs_real)dof : VVS_R(0.0);
     if (nf > 0) {
         /* undamped Schur complement; its scaled condition joins the views' */
-        vvs_real S0[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS];
-        e = reduced_system(work, nv, nf, b, VVS_R(0.0), S, r);
+        vvs_real S0[VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS], r[VVS_CAM_MAX_PARAMS];
+        vvs_err e = reduced_system(work, nv, nf, b, VVS_R(0.0), S, r);
         if (e != VVS_OK) {
             if (rep)
                 rep->cond = VVS__REAL_MAX; /* numerically singular */
@@ -318,7 +248,7 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
     tot.sum_e = sum_e;
     tot.max_e = max_e;
     if (rep) {
-        fill_stats(&rep->err, N, &tot);
+        vvs__fill_stats(&rep->err, N, &tot);
         rep->sigma_px = vvs__sqrt(sigma2);
         rep->cond = cond;
         memset(rep->stddev_p, 0, sizeof rep->stddev_p);
@@ -362,11 +292,11 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
         }
         for (i = 0; i < 36; i++)
             cov[i] *= sigma2;
-        pose_stddev(bv.pose, cov, sd);
+        vvs__pose_stddev(bv.pose, cov, sd);
         if (rep && nv == 1)
             memcpy(rep->stddev_pose, sd, sizeof sd);
         if (vrep) {
-            fill_stats(&vrep[v].err, views[v].n, bv.s);
+            vvs__fill_stats(&vrep[v].err, views[v].n, bv.s);
             memcpy(vrep[v].stddev_pose, sd, sizeof sd);
         }
     }
@@ -374,7 +304,7 @@ static vvs_err finish(vvs_real *work, const vvs_view *views, int32_t nv, const v
         rep->cond = cond;
     /* beyond this the sigmas (and the parameters along the weak direction)
      * are rounding noise: the result is not trusted */
-    if (!(cond < COND_MAX))
+    if (!(cond < VVS__COND_MAX))
         return VVS_ERR_SINGULAR;
     return VVS_OK;
 }
@@ -403,32 +333,18 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
                     vvs_pose *poses, const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
                     vvs_report *rep, vvs_view_report *vrep)
 {
-    vvs_solve_opts o;
+    vvs__lm lm;
     vvs_camera cur, trial;
-    vvs_real ssr, ssr_t, mu, nu = VVS_R(2.0), gain, tol, rtol, E, E0;
-    vvs_real dxi[VVS_CAM_MAX_PARAMS];
+    vvs_real ssr, ssr_t = VVS_R(0.0);
+    vvs_real dxi[VVS_CAM_MAX_PARAMS] = {VVS_R(0.0)}; /* step() leaves it unset when nf = 0 */
     int32_t nf = fm->nf, N = 0, v, it = 0, b = 0;
     vvs_term term = VVS_TERM_NONE;
     vvs_err e;
     vvs_report r;
 
     memset(&r, 0, sizeof r);
-    if (opts)
-        o = *opts;
-    else
-        memset(&o, 0, sizeof o);
-    if ((o.step != VVS_STEP_LM && o.step != VVS_STEP_GAIN) || o.max_iter < 0 ||
-        !vvs__finite(o.gain) || !vvs__finite(o.tol) || o.gain < VVS_R(0.0) || o.tol < VVS_R(0.0) ||
-        o.gain > VVS_R(2.0))
-        return VVS_ERR_INVALID;
-    if (o.max_iter == 0)
-        o.max_iter = VVS_DEFAULT_MAX_ITER;
-    gain = o.gain > VVS_R(0.0) ? o.gain : (o.step == VVS_STEP_GAIN ? VVS_R(0.5) : VVS_R(1.0));
-    /* with intrinsics the cost is flat along correlated directions (k1-k2-k3,
-     * f-tz): a relative decrease of E says less about the parameters there,
-     * so the relative tolerance is tighter */
-    rtol = nf > 0 ? RTOL_CALIB : RTOL;
-    tol = o.tol > VVS_R(0.0) ? o.tol : TOL_DEFAULT;
+    if ((e = vvs__lm_start(&lm, opts, nf > 0)) != VVS_OK)
+        return e;
     if (work_len < vvs__engine_work_len(nv, nf))
         return VVS_ERR_CAPACITY;
     for (v = 0; v < nv; v++)
@@ -445,39 +361,34 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
     e = accumulate_all(&cur, fm, views, nv, work, 0, 1, &ssr);
     if (e != VVS_OK)
         return e;
-    E0 = ssr / (vvs_real)N;
+    vvs__lm_begin(&lm, N, ssr);
     {
         vvs_real se = VVS_R(0.0);
         for (v = 0; v < nv; v++)
             se += bank_at(work, nf, v, 0).s->sum_e;
         r.initial_mean_px = se / (vvs_real)N;
     }
-    mu = o.step == VVS_STEP_LM ? MU0 : VVS_R(0.0);
-    E = E0;
     while (term == VVS_TERM_NONE) {
-        vvs_real pred = VVS_R(0.0), hmax = VVS_R(0.0), Et;
-        if (it >= o.max_iter) {
+        vvs_real pred = VVS_R(0.0), hmax = VVS_R(0.0);
+        if (it >= lm.max_iter) {
             term = VVS_TERM_MAX_ITER;
             break;
         }
         it++;
-        e = step(work, nv, nf, b, mu, gain, dxi, &pred, &hmax);
-        if (e != VVS_OK) {
-            if (o.step == VVS_STEP_GAIN || mu > VVS_R(1e12)) {
-                term = VVS_TERM_SINGULAR;
-                break;
-            }
-            mu = mu * nu; /* damping makes the system definite */
-            nu *= VVS_R(2.0);
+        if (step(work, nv, nf, b, lm.mu, lm.gain, dxi, &pred, &hmax) != VVS_OK) {
+            term = vvs__lm_unfactored(&lm);
             continue;
         }
         apply_intrinsics(&cur, fm, dxi, &trial);
-        if (o.step == VVS_STEP_LM &&
-            ((pred < tol * (vvs_real)N && pred <= rtol * ssr) || hmax <= VVS_EPS * vvs__sqrt(ssr + VVS__TINY))) {
-            /* The model predicts a last, negligible decrease: take the
-             * step, check it with a residual-only pass (no Jacobian) and
-             * stop.  The covariance keeps the Jacobian of the point before,
-             * which differs by the size of this step. */
+        if (!(trial.p[VVS_P_PX] > VVS_R(0.0) && trial.p[VVS_P_PY] > VVS_R(0.0))) {
+            /* a step through px = 0 or py = 0 is no camera: refused */
+            vvs__lm_judge(&lm, VVS_ERR_DIVERGED, ssr, ssr, pred, &term);
+            continue;
+        }
+        if (vvs__lm_negligible(&lm, pred, hmax, ssr)) {
+            /* Take the last step, check it with a residual-only pass (no
+             * Jacobian) and stop.  The covariance keeps the Jacobian of
+             * the point before, which differs by the size of this step. */
             e = accumulate_all(&trial, fm, views, nv, work, 1 - b, 0, &ssr_t);
             if (e == VVS_OK && ssr_t <= ssr) {
                 for (v = 0; v < nv; v++) {
@@ -492,47 +403,10 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
             break;
         }
         e = accumulate_all(&trial, fm, views, nv, work, 1 - b, 1, &ssr_t);
-        if (o.step == VVS_STEP_GAIN) {
-            /* the paper's law: always move; stop when E settles (eq. 6-7) */
-            if (e != VVS_OK || !(ssr_t < VVS_R(1e12) * (ssr + VVS_R(1.0)))) {
-                term = VVS_TERM_DIVERGED;
-                break;
-            }
-            Et = ssr_t / (vvs_real)N;
+        if (vvs__lm_judge(&lm, e, ssr, ssr_t, pred, &term)) {
             b = 1 - b;
             cur = trial;
             ssr = ssr_t;
-            if (vvs__fabs(E - Et) < tol)
-                term = VVS_TERM_CONVERGED;
-            E = Et;
-            continue;
-        }
-        if (e == VVS_OK && ssr_t < ssr) {
-            vvs_real rho = pred > VVS_R(0.0) ? (ssr - ssr_t) / pred : VVS_R(1.0);
-            vvs_real f = VVS_R(2.0) * rho - VVS_R(1.0);
-            Et = ssr_t / (vvs_real)N;
-            b = 1 - b;
-            cur = trial;
-            ssr = ssr_t;
-            f = VVS_R(1.0) - f * f * f;
-            mu *= vvs__max(VVS_R(1.0) / VVS_R(3.0), f);
-            if (mu < VVS_R(1e-12))
-                mu = VVS_R(1e-12);
-            nu = VVS_R(2.0);
-            if ((E - Et < tol && E - Et <= rtol * Et) || Et <= EABS)
-                term = VVS_TERM_CONVERGED;
-            E = Et;
-        } else {
-            /* refused: more damping.  When the model itself predicts no
-             * decrease beyond rounding, the minimum is reached. */
-            if (e == VVS_OK && pred <= VVS_R(64.0) * VVS_EPS * ssr) {
-                term = VVS_TERM_CONVERGED;
-                break;
-            }
-            mu *= nu;
-            nu *= VVS_R(2.0);
-            if (mu > VVS_R(1e16))
-                term = VVS_TERM_DIVERGED;
         }
     }
     r.termination = term;
@@ -543,7 +417,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
         e = VVS_ERR_DIVERGED;
     } else {
         e = finish(work, views, nv, fm, b, N, &r, vrep);
-        if (e == VVS_OK && term == VVS_TERM_MAX_ITER && !o.budget_ok)
+        if (e == VVS_OK && term == VVS_TERM_MAX_ITER && !(opts && opts->budget_ok))
             e = VVS_ERR_NO_CONVERGENCE;
     }
     if (rep) {
@@ -557,7 +431,7 @@ vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views,
                 s.sum_e += bv.s->sum_e;
                 s.max_e = vvs__max(s.max_e, bv.s->max_e);
             }
-            fill_stats(&r.err, N, &s);
+            vvs__fill_stats(&r.err, N, &s);
         }
         *rep = r;
     }

@@ -34,6 +34,12 @@ vvs_err vvs__accumulate(const vvs_camera *cam, const vvs__fmap *fm, const vvs_po
                         const vvs_point *pts, int32_t n, vvs_real *A, vvs_real *B, vvs_real *gp,
                         vvs_real *C, vvs_real *gi, vvs__sums *sums);
 
+/* The normal equations of a pose alone (any model): A (6x6, row-major,
+ * full) and gp (6) are overwritten; A == NULL (with gp) computes only the
+ * sums.  Errors as vvs__accumulate. */
+vvs_err vvs__accumulate_pose(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
+                             int32_t n, vvs_real *A, vvs_real *gp, vvs__sums *sums);
+
 /* Reals of workspace the engine needs for nv views with nf free intrinsics. */
 size_t vvs__engine_work_len(int32_t nv, int32_t nf);
 
@@ -42,6 +48,19 @@ size_t vvs__engine_work_len(int32_t nv, int32_t nf);
 vvs_err vvs__engine(vvs_camera *cam, const vvs__fmap *fm, const vvs_view *views, int32_t nv,
                     vvs_pose *poses, const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
                     vvs_report *rep, vvs_view_report *vrep);
+
+/* The VVS loop of a pose alone (6 unknowns, cam fixed): vvs__engine for
+ * one view and no free intrinsic, with its few reals on the stack.  pts
+ * passed vvs__check_points. */
+vvs_err vvs__pose_engine(const vvs_camera *cam, const vvs_point *pts, int32_t n, vvs_pose *pose,
+                         const vvs_solve_opts *opts, vvs_report *rep);
+
+/* Error statistics of n points from their sums. */
+void vvs__fill_stats(vvs_err_stats *st, int32_t n, const vvs__sums *s);
+
+/* sigma of [t, r] (vvs_pose_to_vec's parameters) from the covariance of
+ * the twist (v, w) of the update at pose. */
+void vvs__pose_stddev(const vvs_pose *pose, const vvs_real cov[36], vvs_real sd[6]);
 
 /* Checks a view's points: finite, >= 4, object points not collinear.  */
 vvs_err vvs__check_points(const vvs_point *pts, int32_t n);

@@ -44,7 +44,8 @@ vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, 
  * cam->height must be set (width/height give the principal point fallback).
  * Planar target: per-view homographies and Zhang's closed form (3+ views;
  * with 1-2 views the principal point is the image centre).  Non-planar
- * target: DLT of the first view (6+ points) for the intrinsics.  Then each
+ * first view: DLT of the largest non-planar view (6+ points) for the
+ * intrinsics (planar views may follow).  Then each
  * view's pose from its homography / DLT.  Distortion starts at zero. */
 vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses);
 

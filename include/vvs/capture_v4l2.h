@@ -6,11 +6,22 @@
  *   err = vvs_capture_open(&cap, "/dev/video0", &want, &got);
  *
  * Theory:
- * - Single-planar video capture with mmap streaming I/O.  The device must
- *   report V4L2_CAP_VIDEO_CAPTURE and V4L2_CAP_STREAMING (else
- *   VVS_ERR_UNSUPPORTED; multi-planar-only devices are not handled yet).
+ * - Video capture with mmap streaming I/O.  The device must report
+ *   V4L2_CAP_STREAMING and V4L2_CAP_VIDEO_CAPTURE or
+ *   V4L2_CAP_VIDEO_CAPTURE_MPLANE (else VVS_ERR_UNSUPPORTED; so is a node
+ *   that is not V4L2: ENOTTY, or ENOSYS under qemu-user).  Single-planar is
+ *   used when the node offers both.
+ * - Multi-planar devices (Raspberry Pi unicam / bcm2835-isp, rkisp1, i.MX):
+ *   the same formats, in one memory plane, plus NV12M and YUV420M, whose Y
+ *   plane is plane 0 and whose chroma planes are separate (got.pixfmt says
+ *   NV12 / YUV420).  Only plane 0 of each buffer is mapped and read: its
+ *   bytesperline and sizeimage are checked like the single-planar ones,
+ *   its bytesused decides short frames, and the image starts data_offset
+ *   bytes into it.  got.frame_bytes and frame.bytes_used are plane 0's
+ *   (sizeimage; bytesused - data_offset).
  * - Negotiation: the formats the device lists (VIDIOC_ENUM_FMT) are tried
- *   in the order asked (want.pixfmt) or GREY, NV12, YUV420, YUYV, MJPEG.
+ *   in the order asked (want.pixfmt) or GREY, NV12, YUV420, YUYV, MJPEG
+ *   (the contiguous NV12 / YUV420 before NV12M / YUV420M).
  *   After VIDIOC_S_FMT the format is read back (VIDIOC_G_FMT) and the
  *   driver's choice is what `got` reports: a substituted pixel format that
  *   the port can read is accepted, a clamped size is reported, anything else
@@ -95,8 +106,10 @@ typedef struct vvs_v4l2 {
         int32_t pixfmt;        /* vvs_pixfmt in use */
         uint32_t fourcc;       /* V4L2 pixel format in use */
         uint32_t width, height;      /* pixels */
-        uint32_t bytesperline;       /* bytes */
-        uint32_t sizeimage;          /* bytes */
+        uint32_t bytesperline;       /* bytes, plane 0 */
+        uint32_t sizeimage;          /* bytes, plane 0 */
+        uint32_t buf_type;     /* V4L2_BUF_TYPE_VIDEO_CAPTURE or _CAPTURE_MPLANE */
+        uint32_t num_planes;   /* memory planes per buffer (1 single-planar) */
         uint32_t nbuf;         /* buffers mapped */
         uint32_t queued;       /* buffers owned by the driver */
         uint32_t generation;   /* bumped by stop: stale frames are refused */

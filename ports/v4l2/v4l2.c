@@ -3,6 +3,9 @@
  * See vvs/capture_v4l2.h for the behaviour.  Every system call goes through
  * ctx->config.sys (vvs_v4l2_sys_real by default, sys_real.c), so the whole
  * file runs unchanged against the emulated driver of tests/unit/test_v4l2.c.
+ * Single- and multi-planar devices share every path: the layouts differ only
+ * in where a format's or a buffer's numbers sit (fmt_info, buf_prep, plane0),
+ * and only plane 0, the Y plane, is ever mapped or read.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "vvs/capture_v4l2.h"
@@ -31,9 +34,12 @@ enum { OWN_DRIVER = 0, OWN_CALLER = 1, OWN_PORT = 2 };
 #define ID_DECODE 0xffu /* index of the MJPEG decode buffer */
 #define ID_GEN(g) (((g) & 0xffffffu) << 8)
 
-#define BUF_TYPE V4L2_BUF_TYPE_VIDEO_CAPTURE
-
 typedef struct vvs_v4l2_internal state;
+
+static int is_mplane(const vvs_v4l2 *c)
+{
+    return c->internal.buf_type == V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE;
+}
 
 static const vvs_v4l2_sys *sys_of(const vvs_v4l2 *c)
 {
@@ -59,35 +65,44 @@ static vvs_err dev_err(vvs_v4l2 *c, int r)
     case EAGAIN: return VVS_ERR_AGAIN;
     case ETIMEDOUT: return VVS_ERR_TIMEOUT;
     case ENOMEM: return VVS_ERR_CAPACITY;
-    case EINVAL: case ENOTTY: return VVS_ERR_UNSUPPORTED;
+    /* ENOSYS: qemu-user answers the V4L2 ioctls it does not translate
+     * with it, where a kernel says ENOTTY */
+    case EINVAL: case ENOTTY: case ENOSYS: return VVS_ERR_UNSUPPORTED;
     default: return VVS_ERR_IO;
     }
 }
 
-/* ---- formats -------------------------------------------------------- */
-
-static uint32_t fourcc_of(int32_t pixfmt)
+/* The ioctl does not exist for this node (kernel ENOTTY, qemu-user ENOSYS). */
+static int no_such_ioctl(int r)
 {
-    switch (pixfmt) {
-    case VVS_PIXFMT_GREY: return V4L2_PIX_FMT_GREY;
-    case VVS_PIXFMT_YUYV: return V4L2_PIX_FMT_YUYV;
-    case VVS_PIXFMT_NV12: return V4L2_PIX_FMT_NV12;
-    case VVS_PIXFMT_YUV420: return V4L2_PIX_FMT_YUV420;
-    case VVS_PIXFMT_MJPEG: return V4L2_PIX_FMT_MJPEG;
-    default: return 0;
-    }
+    return r == -ENOTTY || r == -ENOSYS;
 }
 
-static int32_t pixfmt_of(uint32_t fourcc)
+/* ---- formats -------------------------------------------------------- */
+
+/* The V4L2 formats the port reads, in the order it prefers them when the
+ * caller does not ask for one.  The multi-planar variants (Y in plane 0,
+ * chroma in planes of their own) exist only on multi-planar devices. */
+static const struct cand {
+    uint32_t fourcc;
+    int32_t pixfmt; /* vvs_pixfmt of the luma view */
+    uint32_t planes; /* memory planes of a buffer */
+} cands[] = {
+    {V4L2_PIX_FMT_GREY, VVS_PIXFMT_GREY, 1},     {V4L2_PIX_FMT_NV12, VVS_PIXFMT_NV12, 1},
+    {V4L2_PIX_FMT_NV12M, VVS_PIXFMT_NV12, 2},    {V4L2_PIX_FMT_YUV420, VVS_PIXFMT_YUV420, 1},
+    {V4L2_PIX_FMT_YUV420M, VVS_PIXFMT_YUV420, 3}, {V4L2_PIX_FMT_YUYV, VVS_PIXFMT_YUYV, 1},
+    {V4L2_PIX_FMT_MJPEG, VVS_PIXFMT_MJPEG, 1},   {V4L2_PIX_FMT_JPEG, VVS_PIXFMT_MJPEG, 1},
+};
+#define NCANDS (sizeof cands / sizeof cands[0])
+
+/* The candidate for a fourcc on this device, NULL when the port cannot read it. */
+static const struct cand *cand_of(const vvs_v4l2 *c, uint32_t fourcc)
 {
-    switch (fourcc) {
-    case V4L2_PIX_FMT_GREY: return VVS_PIXFMT_GREY;
-    case V4L2_PIX_FMT_YUYV: return VVS_PIXFMT_YUYV;
-    case V4L2_PIX_FMT_NV12: return VVS_PIXFMT_NV12;
-    case V4L2_PIX_FMT_YUV420: return VVS_PIXFMT_YUV420;
-    case V4L2_PIX_FMT_MJPEG: case V4L2_PIX_FMT_JPEG: return VVS_PIXFMT_MJPEG;
-    default: return VVS_PIXFMT_ANY;
-    }
+    size_t i;
+    for (i = 0; i < NCANDS; i++)
+        if (cands[i].fourcc == fourcc)
+            return cands[i].planes == 1 || is_mplane(c) ? &cands[i] : NULL;
+    return NULL;
 }
 
 /* MJPEG is usable only with the decoder compiled in and memory for it. */
@@ -108,28 +123,60 @@ static int usable_pixfmt(const vvs_v4l2 *c, int32_t pixfmt)
     return pixfmt >= VVS_PIXFMT_GREY && pixfmt <= VVS_PIXFMT_YUV420;
 }
 
-/* Bytes of a frame the port relies on: the whole frame of an uncompressed
- * format (short frames are dropped), 1 for MJPEG. 0 when inconsistent. */
-static uint64_t frame_need(int32_t pixfmt, uint64_t bpl, uint64_t h)
+/* Bytes of plane 0 the port relies on: the whole frame of an uncompressed
+ * single-plane format, the Y plane of a multi-plane one (short frames are
+ * dropped), 1 for MJPEG.  0 for a format the port does not read. */
+static uint64_t frame_need(uint32_t fourcc, uint64_t bpl, uint64_t h)
 {
-    switch (pixfmt) {
-    case VVS_PIXFMT_GREY:
-    case VVS_PIXFMT_YUYV: return bpl * h;
-    case VVS_PIXFMT_NV12: return bpl * h + bpl * ((h + 1) / 2);
-    case VVS_PIXFMT_YUV420: return bpl * h + 2 * ((bpl + 1) / 2) * ((h + 1) / 2);
-    case VVS_PIXFMT_MJPEG: return 1;
+    switch (fourcc) {
+    case V4L2_PIX_FMT_GREY:
+    case V4L2_PIX_FMT_YUYV:
+    case V4L2_PIX_FMT_NV12M:
+    case V4L2_PIX_FMT_YUV420M: return bpl * h;
+    case V4L2_PIX_FMT_NV12: return bpl * h + bpl * ((h + 1) / 2);
+    case V4L2_PIX_FMT_YUV420: return bpl * h + 2 * ((bpl + 1) / 2) * ((h + 1) / 2);
+    case V4L2_PIX_FMT_MJPEG: case V4L2_PIX_FMT_JPEG: return 1;
     default: return 0;
+    }
+}
+
+/* What the port uses of a negotiated format, from either layout. */
+typedef struct fmt_info {
+    uint32_t fourcc, width, height, field;
+    uint32_t bytesperline, sizeimage; /* bytes, plane 0 (the Y plane) */
+    uint32_t num_planes;              /* 1 for a single-planar device */
+} fmt_info;
+
+static void fmt_info_of(const vvs_v4l2 *c, const struct v4l2_format *f, fmt_info *o)
+{
+    if (is_mplane(c)) {
+        o->fourcc = f->fmt.pix_mp.pixelformat;
+        o->width = f->fmt.pix_mp.width;
+        o->height = f->fmt.pix_mp.height;
+        o->field = f->fmt.pix_mp.field;
+        o->bytesperline = f->fmt.pix_mp.plane_fmt[0].bytesperline;
+        o->sizeimage = f->fmt.pix_mp.plane_fmt[0].sizeimage;
+        o->num_planes = f->fmt.pix_mp.num_planes;
+    } else {
+        o->fourcc = f->fmt.pix.pixelformat;
+        o->width = f->fmt.pix.width;
+        o->height = f->fmt.pix.height;
+        o->field = f->fmt.pix.field;
+        o->bytesperline = f->fmt.pix.bytesperline;
+        o->sizeimage = f->fmt.pix.sizeimage;
+        o->num_planes = 1;
     }
 }
 
 /* Check what G_FMT returned. VVS_ERR_UNSUPPORTED: not a format the port
  * reads (try another); VVS_ERR_IO: the driver's numbers are inconsistent. */
-static vvs_err check_pix(const vvs_v4l2 *c, const struct v4l2_pix_format *p)
+static vvs_err check_fmt(const vvs_v4l2 *c, const fmt_info *p)
 {
-    int32_t pf = pixfmt_of(p->pixelformat);
-    uint64_t ps = pf == VVS_PIXFMT_YUYV ? 2 : 1;
-    if (!usable_pixfmt(c, pf))
+    const struct cand *k = cand_of(c, p->fourcc);
+    uint64_t ps;
+    if (!k || !usable_pixfmt(c, k->pixfmt))
         return VVS_ERR_UNSUPPORTED;
+    ps = k->pixfmt == VVS_PIXFMT_YUYV ? 2 : 1;
     switch (p->field) {
     case V4L2_FIELD_ANY: case V4L2_FIELD_NONE: case V4L2_FIELD_INTERLACED:
     case V4L2_FIELD_INTERLACED_TB: case V4L2_FIELD_INTERLACED_BT: break;
@@ -137,98 +184,112 @@ static vvs_err check_pix(const vvs_v4l2 *c, const struct v4l2_pix_format *p)
     }
     if (p->width < 1 || p->height < 1 || p->width > 32768 || p->height > 32768)
         return VVS_ERR_IO;
-    if (pf == VVS_PIXFMT_MJPEG)
+    if (p->num_planes != k->planes)
+        return VVS_ERR_IO; /* NV12M in one plane, GREY in two: not the format */
+    if (k->pixfmt == VVS_PIXFMT_MJPEG)
         return p->sizeimage > 0 ? VVS_OK : VVS_ERR_IO;
     if (p->bytesperline < p->width * ps || p->bytesperline > INT32_MAX)
         return VVS_ERR_IO;
-    if ((uint64_t)p->sizeimage < frame_need(pf, p->bytesperline, p->height))
+    if ((uint64_t)p->sizeimage < frame_need(p->fourcc, p->bytesperline, p->height))
         return VVS_ERR_IO;
     return VVS_OK;
 }
 
-/* Bit (1 << vvs_pixfmt) for every usable format the device lists. */
+/* Bit (1 << i) for every cands[i] the device lists. */
 static vvs_err list_formats(vvs_v4l2 *c, uint32_t *mask)
 {
     uint32_t i;
     *mask = 0;
     for (i = 0; i < MAX_ENUM_FMT; i++) {
         struct v4l2_fmtdesc d;
+        const struct cand *k;
         int r;
-        int32_t pf;
         memset(&d, 0, sizeof d);
         d.index = i;
-        d.type = BUF_TYPE;
+        d.type = c->internal.buf_type;
         r = xioctl(c, VIDIOC_ENUM_FMT, &d);
         if (r == -EINVAL)
             break; /* end of the list */
         if (r < 0)
             return dev_err(c, r);
-        pf = pixfmt_of(d.pixelformat);
-        if (pf != VVS_PIXFMT_ANY && usable_pixfmt(c, pf))
-            *mask |= 1u << pf;
+        k = cand_of(c, d.pixelformat);
+        if (k && usable_pixfmt(c, k->pixfmt))
+            *mask |= 1u << (k - cands);
     }
     return VVS_OK;
 }
 
-/* S_FMT one candidate and read the driver's choice back into *out. */
-static vvs_err try_format(vvs_v4l2 *c, int32_t pixfmt, uint32_t w, uint32_t h,
-                          struct v4l2_pix_format *out)
+static vvs_err read_format(vvs_v4l2 *c, fmt_info *out)
 {
     struct v4l2_format f;
     int r;
     memset(&f, 0, sizeof f);
-    f.type = BUF_TYPE;
-    f.fmt.pix.width = w;
-    f.fmt.pix.height = h;
-    f.fmt.pix.pixelformat = fourcc_of(pixfmt);
-    f.fmt.pix.field = V4L2_FIELD_NONE;
-    r = xioctl(c, VIDIOC_S_FMT, &f);
-    if (r < 0)
-        return dev_err(c, r);
-    memset(&f, 0, sizeof f);
-    f.type = BUF_TYPE;
+    f.type = c->internal.buf_type;
     r = xioctl(c, VIDIOC_G_FMT, &f);
     if (r < 0)
         return dev_err(c, r);
-    *out = f.fmt.pix;
-    return check_pix(c, out);
+    fmt_info_of(c, &f, out);
+    return VVS_OK;
 }
 
-static vvs_err negotiate(vvs_v4l2 *c, const vvs_capture_format *want, struct v4l2_pix_format *pix)
+/* S_FMT one candidate and read the driver's choice back into *out. */
+static vvs_err try_format(vvs_v4l2 *c, const struct cand *k, uint32_t w, uint32_t h,
+                          fmt_info *out)
 {
-    static const int32_t order[] = {VVS_PIXFMT_GREY, VVS_PIXFMT_NV12, VVS_PIXFMT_YUV420,
-                                    VVS_PIXFMT_YUYV, VVS_PIXFMT_MJPEG};
-    struct v4l2_format cur;
+    struct v4l2_format f;
+    vvs_err err;
+    int r;
+    memset(&f, 0, sizeof f);
+    f.type = c->internal.buf_type;
+    if (is_mplane(c)) {
+        f.fmt.pix_mp.width = w;
+        f.fmt.pix_mp.height = h;
+        f.fmt.pix_mp.pixelformat = k->fourcc;
+        f.fmt.pix_mp.field = V4L2_FIELD_NONE;
+        f.fmt.pix_mp.num_planes = (uint8_t)k->planes; /* the driver decides */
+    } else {
+        f.fmt.pix.width = w;
+        f.fmt.pix.height = h;
+        f.fmt.pix.pixelformat = k->fourcc;
+        f.fmt.pix.field = V4L2_FIELD_NONE;
+    }
+    r = xioctl(c, VIDIOC_S_FMT, &f);
+    if (r < 0)
+        return dev_err(c, r);
+    if ((err = read_format(c, out)) != VVS_OK)
+        return err;
+    return check_fmt(c, out);
+}
+
+static vvs_err negotiate(vvs_v4l2 *c, const vvs_capture_format *want, fmt_info *fi)
+{
+    fmt_info cur;
     uint32_t listed, w, h;
     size_t i;
     vvs_err err, last = VVS_ERR_UNSUPPORTED;
-    int r;
 
     err = list_formats(c, &listed);
     if (err)
         return err;
     /* a zero size keeps the device's current one */
-    memset(&cur, 0, sizeof cur);
-    cur.type = BUF_TYPE;
-    r = xioctl(c, VIDIOC_G_FMT, &cur);
-    if (r < 0)
-        return dev_err(c, r);
-    w = want->width > 0 ? (uint32_t)want->width : cur.fmt.pix.width;
-    h = want->height > 0 ? (uint32_t)want->height : cur.fmt.pix.height;
+    if ((err = read_format(c, &cur)) != VVS_OK)
+        return err;
+    w = want->width > 0 ? (uint32_t)want->width : cur.width;
+    h = want->height > 0 ? (uint32_t)want->height : cur.height;
 
-    for (i = 0; i < sizeof order / sizeof order[0]; i++) {
-        int32_t pf = want->pixfmt != VVS_PIXFMT_ANY ? want->pixfmt : order[i];
-        if (listed & (1u << pf)) {
-            err = try_format(c, pf, w, h, pix);
-            if (err == VVS_OK)
-                return VVS_OK;
-            /* a refused or unreadable candidate moves on; the rest is final */
-            if (err != VVS_ERR_UNSUPPORTED)
-                return err;
-            last = err;
-        }
-        if (want->pixfmt != VVS_PIXFMT_ANY)
-            break;
+    /* in preference order, or the variants of the format asked for */
+    for (i = 0; i < NCANDS; i++) {
+        if (want->pixfmt != VVS_PIXFMT_ANY && cands[i].pixfmt != want->pixfmt)
+            continue;
+        if (!(listed & (1u << i)))
+            continue;
+        err = try_format(c, &cands[i], w, h, fi);
+        if (err == VVS_OK)
+            return VVS_OK;
+        /* a refused or unreadable candidate moves on; the rest is final */
+        if (err != VVS_ERR_UNSUPPORTED)
+            return err;
+        last = err;
     }
     return last;
 }
@@ -241,9 +302,9 @@ static vvs_err negotiate_rate(vvs_v4l2 *c, const vvs_capture_format *want, vvs_c
     got->rate_num = 0;
     got->rate_den = 0;
     memset(&p, 0, sizeof p);
-    p.type = BUF_TYPE;
+    p.type = c->internal.buf_type;
     r = xioctl(c, VIDIOC_G_PARM, &p);
-    if (r == -EINVAL || r == -ENOTTY)
+    if (r == -EINVAL || no_such_ioctl(r))
         return VVS_OK; /* the driver does not report a rate */
     if (r < 0)
         return dev_err(c, r);
@@ -252,10 +313,10 @@ static vvs_err negotiate_rate(vvs_v4l2 *c, const vvs_capture_format *want, vvs_c
         p.parm.capture.timeperframe.numerator = want->rate_den;
         p.parm.capture.timeperframe.denominator = want->rate_num;
         r = xioctl(c, VIDIOC_S_PARM, &p);
-        if (r < 0 && r != -EINVAL && r != -ENOTTY)
+        if (r < 0 && r != -EINVAL && !no_such_ioctl(r))
             return dev_err(c, r);
         memset(&p, 0, sizeof p);
-        p.type = BUF_TYPE;
+        p.type = c->internal.buf_type;
         r = xioctl(c, VIDIOC_G_PARM, &p);
         if (r < 0)
             return dev_err(c, r);
@@ -275,13 +336,51 @@ static vvs_err request_buffers(vvs_v4l2 *c, uint32_t count, uint32_t *granted)
     int r;
     memset(&rb, 0, sizeof rb);
     rb.count = count;
-    rb.type = BUF_TYPE;
+    rb.type = c->internal.buf_type;
     rb.memory = V4L2_MEMORY_MMAP;
     r = xioctl(c, VIDIOC_REQBUFS, &rb);
     if (r < 0)
         return dev_err(c, r); /* EINVAL: no mmap streaming -> unsupported */
     *granted = rb.count;
     return VVS_OK;
+}
+
+/* A v4l2_buffer for QUERYBUF, QBUF or DQBUF.  Multi-planar: its plane array
+ * is planes[], as long as the format's plane count (vb2 refuses fewer). */
+static void buf_prep(const vvs_v4l2 *c, struct v4l2_buffer *b, struct v4l2_plane *planes,
+                     uint32_t index)
+{
+    memset(b, 0, sizeof *b);
+    memset(planes, 0, VIDEO_MAX_PLANES * sizeof planes[0]);
+    b->index = index;
+    b->type = c->internal.buf_type;
+    b->memory = V4L2_MEMORY_MMAP;
+    if (is_mplane(c)) {
+        b->m.planes = planes;
+        b->length = c->internal.num_planes;
+    }
+}
+
+/* Plane 0 of a buffer the driver filled in: memory length, mmap offset,
+ * bytes used (data_offset included, as V4L2 counts it) and data_offset. */
+typedef struct plane0 {
+    uint32_t length, offset, bytesused, data_offset;
+} plane0;
+
+static void plane0_of(const vvs_v4l2 *c, const struct v4l2_buffer *b,
+                      const struct v4l2_plane *planes, plane0 *p)
+{
+    if (is_mplane(c)) {
+        p->length = planes[0].length;
+        p->offset = planes[0].m.mem_offset;
+        p->bytesused = planes[0].bytesused;
+        p->data_offset = planes[0].data_offset;
+    } else {
+        p->length = b->length;
+        p->offset = b->m.offset;
+        p->bytesused = b->bytesused;
+        p->data_offset = 0;
+    }
 }
 
 static vvs_err map_buffers(vvs_v4l2 *c)
@@ -291,23 +390,26 @@ static vvs_err map_buffers(vvs_v4l2 *c)
     uint32_t i;
     for (i = 0; i < st->nbuf; i++) {
         struct v4l2_buffer b;
+        struct v4l2_plane planes[VIDEO_MAX_PLANES];
+        plane0 p;
         void *addr = NULL;
         int r;
-        memset(&b, 0, sizeof b);
-        b.index = i;
-        b.type = BUF_TYPE;
-        b.memory = V4L2_MEMORY_MMAP;
+        buf_prep(c, &b, planes, i);
         r = xioctl(c, VIDIOC_QUERYBUF, &b);
         if (r < 0)
             return dev_err(c, r);
-        if (b.length < st->sizeimage)
+        if (is_mplane(c) && b.length != st->num_planes)
+            return VVS_ERR_IO; /* buffers of another layout than the format */
+        plane0_of(c, &b, planes, &p);
+        if (p.length < st->sizeimage)
             return VVS_ERR_IO; /* buffer smaller than the frame it must hold */
-        r = s->mmap(c->config.sys_user, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, st->fd,
-                    (int64_t)b.m.offset, &addr);
+        /* only plane 0: the chroma planes of NV12M / YUV420M are never read */
+        r = s->mmap(c->config.sys_user, p.length, PROT_READ | PROT_WRITE, MAP_SHARED, st->fd,
+                    (int64_t)p.offset, &addr);
         if (r < 0)
             return dev_err(c, r);
         st->buf[i].start = addr;
-        st->buf[i].length = b.length;
+        st->buf[i].length = p.length;
         st->owner[i] = OWN_PORT;
     }
     return VVS_OK;
@@ -316,11 +418,9 @@ static vvs_err map_buffers(vvs_v4l2 *c)
 static vvs_err queue_buffer(vvs_v4l2 *c, uint32_t index)
 {
     struct v4l2_buffer b;
+    struct v4l2_plane planes[VIDEO_MAX_PLANES];
     int r;
-    memset(&b, 0, sizeof b);
-    b.index = index;
-    b.type = BUF_TYPE;
-    b.memory = V4L2_MEMORY_MMAP;
+    buf_prep(c, &b, planes, index);
     r = xioctl(c, VIDIOC_QBUF, &b);
     if (r < 0)
         return dev_err(c, r);
@@ -333,7 +433,7 @@ static vvs_err queue_buffer(vvs_v4l2 *c, uint32_t index)
 static vvs_err stream_off(vvs_v4l2 *c)
 {
     state *st = &c->internal;
-    int type = BUF_TYPE;
+    int type = (int)st->buf_type;
     vvs_err err = VVS_OK;
     uint32_t i;
     if (!st->gone) {
@@ -424,10 +524,17 @@ static vvs_err check_caps(vvs_v4l2 *c)
     int r;
     memset(&cap, 0, sizeof cap);
     r = xioctl(c, VIDIOC_QUERYCAP, &cap);
-    if (r < 0)
-        return dev_err(c, r); /* ENOTTY: not a V4L2 node -> unsupported */
+    if (r < 0) /* not a V4L2 node (ENOTTY; ENOSYS under qemu-user): unsupported */
+        return no_such_ioctl(r) ? VVS_ERR_UNSUPPORTED : dev_err(c, r);
     caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
-    if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING))
+    if (!(caps & V4L2_CAP_STREAMING))
+        return VVS_ERR_UNSUPPORTED;
+    /* single-planar when the node offers both: every driver supports it fully */
+    if (caps & V4L2_CAP_VIDEO_CAPTURE)
+        c->internal.buf_type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    else if (caps & V4L2_CAP_VIDEO_CAPTURE_MPLANE)
+        c->internal.buf_type = V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE;
+    else
         return VVS_ERR_UNSUPPORTED;
     return VVS_OK;
 }
@@ -438,7 +545,7 @@ static vvs_err v4l2_open(void *ctx, const char *source, const vvs_capture_format
     vvs_v4l2 *c = (vvs_v4l2 *)ctx;
     state *st;
     vvs_capture_format want, res;
-    struct v4l2_pix_format pix;
+    fmt_info fi;
     uint32_t count, granted = 0;
     vvs_err err;
 
@@ -470,16 +577,17 @@ static vvs_err v4l2_open(void *ctx, const char *source, const vvs_capture_format
     st->state = ST_OPEN; /* from here on teardown undoes what was done */
     if ((err = check_caps(c)) != VVS_OK)
         goto fail;
-    if ((err = negotiate(c, &want, &pix)) != VVS_OK)
+    if ((err = negotiate(c, &want, &fi)) != VVS_OK)
         goto fail;
-    st->pixfmt = pixfmt_of(pix.pixelformat);
-    st->fourcc = pix.pixelformat;
-    st->width = pix.width;
-    st->height = pix.height;
-    st->bytesperline = st->pixfmt == VVS_PIXFMT_MJPEG ? pix.width : pix.bytesperline;
-    st->sizeimage = pix.sizeimage;
+    st->pixfmt = cand_of(c, fi.fourcc)->pixfmt; /* check_fmt found it */
+    st->fourcc = fi.fourcc;
+    st->num_planes = fi.num_planes;
+    st->width = fi.width;
+    st->height = fi.height;
+    st->bytesperline = st->pixfmt == VVS_PIXFMT_MJPEG ? fi.width : fi.bytesperline;
+    st->sizeimage = fi.sizeimage;
     if (st->pixfmt == VVS_PIXFMT_MJPEG &&
-        c->config.decode_len < (size_t)pix.width * (size_t)pix.height) {
+        c->config.decode_len < (size_t)fi.width * (size_t)fi.height) {
         err = VVS_ERR_CAPACITY;
         goto fail;
     }
@@ -529,7 +637,7 @@ static vvs_err v4l2_start(void *ctx)
 {
     vvs_v4l2 *c = (vvs_v4l2 *)ctx;
     state *st;
-    int type = BUF_TYPE, r;
+    int type, r;
     uint32_t i;
     vvs_err err = VVS_OK;
     if (!c || c->internal.state != ST_OPEN)
@@ -537,6 +645,7 @@ static vvs_err v4l2_start(void *ctx)
     st = &c->internal;
     if (st->gone)
         return VVS_ERR_NODEV;
+    type = (int)st->buf_type;
     for (i = 0; i < st->nbuf && !err; i++)
         err = queue_buffer(c, i);
     if (!err) {
@@ -588,25 +697,30 @@ static int decode_jpeg(vvs_v4l2 *c, const uint8_t *src, uint32_t len)
 #endif
 
 /* One buffer out of the driver: deliver it (1), or drop and recycle it (0);
- * an error from recycling is returned through *err. */
-static int take_buffer(vvs_v4l2 *c, const struct v4l2_buffer *b, vvs_frame *frame, vvs_err *err)
+ * an error from recycling is returned through *err.  p is its plane 0: the
+ * image is the bytesused - data_offset bytes at data_offset. */
+static int take_buffer(vvs_v4l2 *c, const struct v4l2_buffer *b, const plane0 *p,
+                       vvs_frame *frame, vvs_err *err)
 {
     state *st = &c->internal;
     uint32_t i = b->index;
-    uint64_t need = frame_need(st->pixfmt, st->bytesperline, st->height);
+    uint64_t need = frame_need(st->fourcc, st->bytesperline, st->height);
     const uint8_t *data = (const uint8_t *)st->buf[i].start;
     int32_t stride = (int32_t)st->bytesperline;
+    uint32_t used;
 
     *err = VVS_OK;
-    if ((b->flags & V4L2_BUF_FLAG_ERROR) || (uint64_t)b->bytesused < need ||
-        b->bytesused > st->buf[i].length) {
+    if ((b->flags & V4L2_BUF_FLAG_ERROR) || p->data_offset > p->bytesused ||
+        (uint64_t)(p->bytesused - p->data_offset) < need || p->bytesused > st->buf[i].length) {
         st->dropped++;
         *err = queue_buffer(c, i);
         return 0;
     }
+    data += p->data_offset;
+    used = p->bytesused - p->data_offset;
     if (st->pixfmt == VVS_PIXFMT_MJPEG) {
 #ifdef VVS_WITH_TURBOJPEG
-        int ok = decode_jpeg(c, data, b->bytesused);
+        int ok = decode_jpeg(c, data, used);
 #else
         int ok = 0;
 #endif
@@ -632,7 +746,7 @@ static int take_buffer(vvs_v4l2 *c, const struct v4l2_buffer *b, vvs_frame *fram
     frame->timestamp_ns = timestamp_ns(b);
     frame->sequence = b->sequence;
     frame->dropped = st->dropped;
-    frame->bytes_used = b->bytesused;
+    frame->bytes_used = used;
     frame->id = ID_GEN(st->generation) | i;
     st->dropped = 0;
     return 1;
@@ -660,14 +774,14 @@ static vvs_err v4l2_acquire(void *ctx, int32_t timeout_ms, vvs_frame *frame)
 
     for (;;) {
         struct v4l2_buffer b;
+        struct v4l2_plane planes[VIDEO_MAX_PLANES];
+        plane0 p;
         short rev = 0;
         int r, wait_ms, n;
 
         if (st->queued == 0)
             return VVS_ERR_BUSY; /* every buffer is with the caller */
-        memset(&b, 0, sizeof b);
-        b.type = BUF_TYPE;
-        b.memory = V4L2_MEMORY_MMAP;
+        buf_prep(c, &b, planes, 0);
         r = xioctl(c, VIDIOC_DQBUF, &b);
         if (r == 0) {
             if (b.index >= st->nbuf || st->owner[b.index] != OWN_DRIVER)
@@ -675,7 +789,8 @@ static vvs_err v4l2_acquire(void *ctx, int32_t timeout_ms, vvs_frame *frame)
             st->owner[b.index] = OWN_PORT;
             st->queued--;
             saw_error = 0;
-            if (take_buffer(c, &b, frame, &err))
+            plane0_of(c, &b, planes, &p);
+            if (take_buffer(c, &b, &p, frame, &err))
                 return VVS_OK;
             if (err)
                 return err;

@@ -10,6 +10,11 @@
  * from poll).  Its buffer memory is a memfd per buffer, so the port's mmap
  * and munmap are the real system calls on real memory; the emulator checks
  * that every mapping is gone before buffers are freed or the fd is closed.
+ * With emu_mplane() it is a multi-planar-only driver (rkisp1, bcm2835-isp):
+ * every call takes the _MPLANE buffer type, formats are v4l2_pix_format_mplane,
+ * buffers carry v4l2_plane arrays, NV12M / YUV420M keep each plane in its own
+ * memfd with its own mmap cookie, and plane 0 may start with a header
+ * (data_offset, counted in bytesused as V4L2 says).
  *
  * Opt-in: VVS_TEST_VIDEO_DEVICE=/dev/videoN captures from a real device.
  */
@@ -42,6 +47,8 @@
 #define EMU_MAX_FDS 4
 #define EMU_FD_BASE 100
 #define EMU_OFFSET_STEP 0x100000u /* mmap cookie spacing of buffers */
+#define EMU_PLANE_STEP 0x10000u   /* ... and of the planes of one buffer */
+#define EMU_MAX_PLANES 3
 #define EMU_MAX_SCRIPT 16
 #define EMU_MAX_INJECT 8
 #define EMU_MAX_MAPS 64
@@ -50,7 +57,14 @@
 #define INJ_MUNMAP 1ul
 #define INJ_CLOSE 2ul
 
-enum { EV_OK = 0, EV_ERROR, EV_SHORT, EV_STALL, EV_UNPLUG, EV_BADJPEG, EV_JPEGSIZE };
+enum {
+    EV_OK = 0, EV_ERROR, EV_SHORT, EV_STALL, EV_UNPLUG, EV_BADJPEG, EV_JPEGSIZE,
+    /* multi-planar */
+    EV_SHORT_CHROMA, /* plane 1 half filled, plane 0 complete */
+    EV_OVERRUN,      /* plane 0 bytesused beyond its length */
+    EV_BADOFFSET,    /* plane 0 data_offset beyond its bytesused */
+    EV_NOOFFSET      /* plane 0 bytesused leaves out data_offset */
+};
 enum { B_IDLE = 0, B_QUEUED, B_DONE };
 
 typedef struct emu_event {
@@ -73,7 +87,12 @@ typedef struct emu_buf {
     int state;
     uint32_t order; /* completion / queue order */
     uint32_t flags, bytesused, sequence;
+    uint32_t data_offset; /* plane 0, multi-planar */
     uint64_t ts_ns;
+    /* multi-planar: planes 1.. (chroma of NV12M / YUV420M); plane 0 is above */
+    int pfd[EMU_MAX_PLANES];
+    uint8_t *pmem[EMU_MAX_PLANES];
+    uint32_t plen[EMU_MAX_PLANES], pused[EMU_MAX_PLANES];
 } emu_buf;
 
 typedef struct emu_dev {
@@ -81,6 +100,12 @@ typedef struct emu_dev {
     uint32_t caps;            /* capabilities */
     uint32_t device_caps;     /* reported with V4L2_CAP_DEVICE_CAPS when nonzero */
     int not_v4l2;             /* QUERYCAP gives ENOTTY */
+    int qemu_user;            /* every ioctl gives ENOSYS, as under qemu-user */
+    int mplane;               /* multi-planar-only driver (emu_mplane()) */
+    uint32_t data_offset;     /* mplane: header bytes in front of plane 0's image */
+    int planes_delta;         /* mplane: G_FMT num_planes off by this much */
+    int querybuf_planes_delta; /* mplane: QUERYBUF plane count off by this much */
+    uint32_t short_plane_len; /* mplane: QUERYBUF plane 0 length this much short */
     uint32_t formats[8];
     int nformats;
     uint32_t subst_from, subst_to; /* S_FMT(from) yields to */
@@ -88,6 +113,7 @@ typedef struct emu_dev {
     int nsizes;
     uint32_t bpl_align;        /* bytesperline alignment, bytes */
     int bad_bpl, bad_sizeimage;
+    int y_only_sizeimage;      /* sizeimage of the Y plane alone (NV12 taken for NV12M) */
     uint32_t field;            /* reported field (0 = NONE) */
     uint32_t min_bufs, max_bufs;
     int zero_bufs;             /* REQBUFS grants 0 */
@@ -118,8 +144,9 @@ typedef struct emu_dev {
     int streaming, unplugged;
     uint32_t produced, seq, order;
     uint64_t now_ns, next_ns, period_ns;
-    struct { void *addr; size_t len; int fd; } maps[EMU_MAX_MAPS];
+    struct { void *addr; size_t len; int fd; uint32_t buf, plane; } maps[EMU_MAX_MAPS];
     int live_maps;
+    int chroma_maps;           /* mappings of planes other than 0 ever made */
     /* ---- what the tests look at ---- */
     int violations;            /* contract breaches by the port */
     int eintr_count, toggle;
@@ -161,6 +188,7 @@ static uint32_t align_up(uint32_t v, uint32_t a)
     return a > 1 ? (v + a - 1) / a * a : v;
 }
 
+/* Plane 0's sizeimage: the whole frame, or the Y plane of NV12M / YUV420M. */
 static uint32_t emu_sizeimage(const struct v4l2_pix_format *p)
 {
     uint32_t y = p->bytesperline * p->height;
@@ -168,7 +196,48 @@ static uint32_t emu_sizeimage(const struct v4l2_pix_format *p)
     case V4L2_PIX_FMT_NV12: return y + p->bytesperline * ((p->height + 1) / 2);
     case V4L2_PIX_FMT_YUV420: return y + 2 * ((p->bytesperline + 1) / 2) * ((p->height + 1) / 2);
     case V4L2_PIX_FMT_MJPEG: return p->width * p->height + 4096;
-    default: return y;
+    default: return y; /* GREY, YUYV, NV12M, YUV420M */
+    }
+}
+
+static uint32_t emu_type(void)
+{
+    return emu.mplane ? V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE : V4L2_BUF_TYPE_VIDEO_CAPTURE;
+}
+
+/* Memory planes of a format (multi-planar driver). */
+static uint32_t emu_nplanes(uint32_t fourcc)
+{
+    switch (fourcc) {
+    case V4L2_PIX_FMT_NV12M: return 2;
+    case V4L2_PIX_FMT_YUV420M: return 3;
+    default: return 1;
+    }
+}
+
+/* bytesperline and sizeimage of plane k >= 1 (chroma). */
+static void emu_chroma(const struct v4l2_pix_format *p, uint32_t *bpl, uint32_t *size)
+{
+    *bpl = p->pixelformat == V4L2_PIX_FMT_NV12M ? p->bytesperline : (p->bytesperline + 1) / 2;
+    *size = *bpl * ((p->height + 1) / 2);
+}
+
+/* The current format as a multi-planar driver reports it. */
+static void emu_to_mp(const struct v4l2_pix_format *p, struct v4l2_pix_format_mplane *m)
+{
+    uint32_t k, np = emu_nplanes(p->pixelformat), cbpl, csize;
+    memset(m, 0, sizeof *m);
+    m->width = p->width;
+    m->height = p->height;
+    m->pixelformat = p->pixelformat;
+    m->field = p->field;
+    m->num_planes = (uint8_t)((int)np + emu.planes_delta);
+    m->plane_fmt[0].bytesperline = p->bytesperline;
+    m->plane_fmt[0].sizeimage = p->sizeimage;
+    emu_chroma(p, &cbpl, &csize);
+    for (k = 1; k < np; k++) {
+        m->plane_fmt[k].bytesperline = cbpl;
+        m->plane_fmt[k].sizeimage = csize;
     }
 }
 
@@ -235,13 +304,19 @@ static void emu_script(uint32_t frame, int kind, uint32_t ms)
 static void emu_fill(emu_buf *b, uint32_t seq)
 {
     const struct v4l2_pix_format *p = &emu.cur;
-    uint32_t x, y, ps = emu_bpp(p->pixelformat);
+    uint32_t x, y, k, ps = emu_bpp(p->pixelformat);
+    uint8_t *base = b->mem + emu.data_offset; /* plane 0's image */
     memset(b->mem, (int)EMU_PAD, b->len);
+    b->data_offset = emu.data_offset;
+    for (k = 1; k < emu_nplanes(p->pixelformat); k++) {
+        memset(b->pmem[k], 128, b->plen[k]); /* chroma */
+        b->pused[k] = b->plen[k];
+    }
     if (p->pixelformat == V4L2_PIX_FMT_MJPEG) {
 #ifdef VVS_WITH_TURBOJPEG
         static uint8_t grey[640 * 480];
-        unsigned char *out = b->mem;
-        unsigned long size = b->len;
+        unsigned char *out = base;
+        unsigned long size = b->len - emu.data_offset;
         tjhandle tj = tjInitCompress();
         const emu_event *ev = emu_event_for(emu.produced);
         uint32_t w = ev && ev->kind == EV_JPEGSIZE ? p->width / 2 : p->width;
@@ -251,7 +326,7 @@ static void emu_fill(emu_buf *b, uint32_t seq)
         assert_int_equal(tjCompress2(tj, grey, (int)w, 0, (int)p->height, TJPF_GRAY, &out,
                                      &size, TJSAMP_GRAY, 100, TJFLAG_NOREALLOC), 0);
         tjDestroy(tj);
-        b->bytesused = (uint32_t)size;
+        b->bytesused = emu.data_offset + (uint32_t)size;
 #else
         fail_msg("MJPEG frames need turbojpeg");
 #endif
@@ -259,11 +334,11 @@ static void emu_fill(emu_buf *b, uint32_t seq)
     }
     for (y = 0; y < p->height; y++)
         for (x = 0; x < p->width; x++) {
-            b->mem[y * p->bytesperline + x * ps] = pattern(x, y, seq);
+            base[y * p->bytesperline + x * ps] = pattern(x, y, seq);
             if (ps == 2)
-                b->mem[y * p->bytesperline + x * ps + 1] = 128; /* chroma */
+                base[y * p->bytesperline + x * ps + 1] = 128; /* chroma */
         }
-    b->bytesused = emu_sizeimage(p);
+    b->bytesused = emu.data_offset + emu_sizeimage(p);
 }
 
 /* When the next frame (number emu.produced) is due: a stall delays it. */
@@ -294,7 +369,15 @@ static void emu_advance(void)
             if (ev && ev->kind == EV_ERROR)
                 b->flags |= V4L2_BUF_FLAG_ERROR;
             if (ev && ev->kind == EV_SHORT)
-                b->bytesused /= 2;
+                b->bytesused = b->data_offset + (b->bytesused - b->data_offset) / 2;
+            if (ev && ev->kind == EV_SHORT_CHROMA)
+                b->pused[1] /= 2;
+            if (ev && ev->kind == EV_OVERRUN)
+                b->bytesused = b->len + 1;
+            if (ev && ev->kind == EV_BADOFFSET)
+                b->data_offset = b->bytesused + 16;
+            if (ev && ev->kind == EV_NOOFFSET)
+                b->bytesused -= b->data_offset;
             if (ev && ev->kind == EV_BADJPEG)
                 memset(b->mem, 0x55, 64);
             b->sequence = emu.seq;
@@ -311,10 +394,15 @@ static void emu_advance(void)
 
 static void emu_free_buffers(void)
 {
-    uint32_t i;
+    uint32_t i, k;
     for (i = 0; i < emu.nbuf; i++) {
         munmap(emu.buf[i].mem, emu.buf[i].len);
         close(emu.buf[i].memfd);
+        for (k = 1; k < EMU_MAX_PLANES; k++)
+            if (emu.buf[i].pmem[k]) {
+                munmap(emu.buf[i].pmem[k], emu.buf[i].plen[k]);
+                close(emu.buf[i].pfd[k]);
+            }
     }
     memset(emu.buf, 0, sizeof emu.buf);
     emu.nbuf = 0;
@@ -348,17 +436,19 @@ static int emu_listed(uint32_t fourcc)
 static int emu_s_fmt(int fd, struct v4l2_format *f)
 {
     struct v4l2_pix_format p;
-    if (f->type != V4L2_BUF_TYPE_VIDEO_CAPTURE)
+    uint32_t w = emu.mplane ? f->fmt.pix_mp.width : f->fmt.pix.width;
+    uint32_t h = emu.mplane ? f->fmt.pix_mp.height : f->fmt.pix.height;
+    if (f->type != emu_type())
         return -EINVAL;
     if (emu.streaming || (emu.owner >= 0 && emu.owner != fd) || (emu.nbuf > 0))
         return -EBUSY; /* vb2_is_busy */
     memset(&p, 0, sizeof p);
-    p.pixelformat = f->fmt.pix.pixelformat;
+    p.pixelformat = emu.mplane ? f->fmt.pix_mp.pixelformat : f->fmt.pix.pixelformat;
     if (emu.subst_from && p.pixelformat == emu.subst_from)
         p.pixelformat = emu.subst_to;
     else if (!emu_listed(p.pixelformat))
         p.pixelformat = emu.formats[0]; /* drivers substitute, never refuse */
-    emu_pick_size(f->fmt.pix.width, f->fmt.pix.height, &p.width, &p.height);
+    emu_pick_size(w, h, &p.width, &p.height);
     p.field = emu.field ? emu.field : V4L2_FIELD_NONE;
     p.bytesperline = p.pixelformat == V4L2_PIX_FMT_MJPEG
                          ? 0 : align_up(p.width * emu_bpp(p.pixelformat), emu.bpl_align);
@@ -367,15 +457,20 @@ static int emu_s_fmt(int fd, struct v4l2_format *f)
         p.bytesperline = p.width * emu_bpp(p.pixelformat) - 1;
     if (emu.bad_sizeimage)
         p.sizeimage -= 1;
+    if (emu.y_only_sizeimage)
+        p.sizeimage = p.bytesperline * p.height;
     emu.cur = p;
-    f->fmt.pix = p;
+    if (emu.mplane)
+        emu_to_mp(&p, &f->fmt.pix_mp);
+    else
+        f->fmt.pix = p;
     return 0;
 }
 
 static int emu_reqbufs(int fd, struct v4l2_requestbuffers *rb)
 {
     uint32_t i, n;
-    if (rb->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || rb->memory != V4L2_MEMORY_MMAP)
+    if (rb->type != emu_type() || rb->memory != V4L2_MEMORY_MMAP)
         return -EINVAL;
     if (emu.owner >= 0 && emu.owner != fd)
         return -EBUSY;
@@ -400,13 +495,23 @@ static int emu_reqbufs(int fd, struct v4l2_requestbuffers *rb)
         n = 0;
     for (i = 0; i < n; i++) {
         emu_buf *b = &emu.buf[i];
-        b->len = align_up(emu.cur.sizeimage, 4096);
+        uint32_t k, cbpl, csize;
+        b->len = align_up(emu.cur.sizeimage + emu.data_offset, 4096);
         b->memfd = memfd_create("emu-v4l2", MFD_CLOEXEC);
         assert_true(b->memfd >= 0);
         assert_int_equal(ftruncate(b->memfd, (off_t)b->len), 0);
         b->mem = mmap(NULL, b->len, PROT_READ | PROT_WRITE, MAP_SHARED, b->memfd, 0);
         assert_true(b->mem != MAP_FAILED);
         b->state = B_IDLE;
+        emu_chroma(&emu.cur, &cbpl, &csize);
+        for (k = 1; emu.mplane && k < emu_nplanes(emu.cur.pixelformat); k++) {
+            b->plen[k] = align_up(csize, 4096);
+            b->pfd[k] = memfd_create("emu-v4l2-plane", MFD_CLOEXEC);
+            assert_true(b->pfd[k] >= 0);
+            assert_int_equal(ftruncate(b->pfd[k], (off_t)b->plen[k]), 0);
+            b->pmem[k] = mmap(NULL, b->plen[k], PROT_READ | PROT_WRITE, MAP_SHARED, b->pfd[k], 0);
+            assert_true(b->pmem[k] != MAP_FAILED);
+        }
     }
     emu.nbuf = n;
     emu.owner = n > 0 ? fd : -1;
@@ -432,6 +537,8 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
         return -EINTR;
     if ((r = emu_injected(req)) != 0)
         return r;
+    if (emu.qemu_user)
+        return -ENOSYS; /* qemu-user: no translation for V4L2 ioctls */
     if (emu.unplugged)
         return -ENODEV; /* video device unregistered */
     if (req == VIDIOC_QUERYCAP) {
@@ -452,7 +559,7 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
         return -ENOTTY;
     if (req == VIDIOC_ENUM_FMT) {
         struct v4l2_fmtdesc *d = arg;
-        if (d->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || d->index >= (uint32_t)emu.nformats)
+        if (d->type != emu_type() || d->index >= (uint32_t)emu.nformats)
             return -EINVAL;
         d->pixelformat = emu.formats[d->index];
         d->flags = d->pixelformat == V4L2_PIX_FMT_MJPEG ? V4L2_FMT_FLAG_COMPRESSED : 0;
@@ -460,9 +567,12 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
     }
     if (req == VIDIOC_G_FMT) {
         struct v4l2_format *f = arg;
-        if (f->type != V4L2_BUF_TYPE_VIDEO_CAPTURE)
+        if (f->type != emu_type())
             return -EINVAL;
-        f->fmt.pix = emu.cur;
+        if (emu.mplane)
+            emu_to_mp(&emu.cur, &f->fmt.pix_mp);
+        else
+            f->fmt.pix = emu.cur;
         return 0;
     }
     if (req == VIDIOC_S_FMT)
@@ -471,7 +581,7 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
         struct v4l2_streamparm *p = arg;
         if (emu.no_parm)
             return -ENOTTY;
-        if (p->type != V4L2_BUF_TYPE_VIDEO_CAPTURE)
+        if (p->type != emu_type())
             return -EINVAL;
         if (req == VIDIOC_S_PARM && !emu.fixed_rate) {
             const struct v4l2_fract *t = &p->parm.capture.timeperframe;
@@ -488,9 +598,14 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
         return emu_reqbufs(fd, arg);
     if (req == VIDIOC_QUERYBUF || req == VIDIOC_QBUF || req == VIDIOC_DQBUF) {
         struct v4l2_buffer *b = arg;
+        uint32_t np = emu_nplanes(emu.cur.pixelformat);
         emu_buf *eb;
-        if (b->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || b->memory != V4L2_MEMORY_MMAP)
+        if (b->type != emu_type() || b->memory != V4L2_MEMORY_MMAP)
             return -EINVAL;
+        if (emu.mplane && !b->m.planes)
+            return -EFAULT;
+        if (emu.mplane && (b->length < np || b->length > VIDEO_MAX_PLANES))
+            return -EINVAL; /* vb2: the plane array must hold every plane */
         if (emu.owner != fd)
             return -EBUSY;
         if (req == VIDIOC_DQBUF) {
@@ -510,20 +625,48 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
             if (emu.dq_wrong_index)
                 b->index = emu.dq_wrong_index > 1 ? 99 : (b->index + 1) % emu.nbuf;
             b->flags = eb->flags;
-            b->bytesused = eb->bytesused;
             b->sequence = eb->sequence;
             b->field = V4L2_FIELD_NONE;
-            b->length = eb->len;
             to_timeval(eb->ts_ns, b);
+            if (emu.mplane) {
+                uint32_t k;
+                struct v4l2_plane *pl = b->m.planes;
+                b->bytesused = 0;
+                b->length = np;
+                memset(pl, 0, np * sizeof pl[0]);
+                pl[0].bytesused = eb->bytesused;
+                pl[0].length = eb->len;
+                pl[0].data_offset = eb->data_offset;
+                pl[0].m.mem_offset = b->index * EMU_OFFSET_STEP;
+                for (k = 1; k < np; k++) {
+                    pl[k].bytesused = eb->pused[k];
+                    pl[k].length = eb->plen[k];
+                    pl[k].m.mem_offset = b->index * EMU_OFFSET_STEP + k * EMU_PLANE_STEP;
+                }
+            } else {
+                b->bytesused = eb->bytesused;
+                b->length = eb->len;
+            }
             return 0;
         }
         if (b->index >= emu.nbuf)
             return -EINVAL;
         eb = &emu.buf[b->index];
         if (req == VIDIOC_QUERYBUF) {
+            b->flags = eb->state == B_QUEUED ? V4L2_BUF_FLAG_QUEUED : 0;
+            if (emu.mplane) {
+                uint32_t k;
+                struct v4l2_plane *pl = b->m.planes;
+                memset(pl, 0, np * sizeof pl[0]);
+                for (k = 0; k < np; k++) {
+                    pl[k].length = k == 0 ? eb->len - emu.short_plane_len : eb->plen[k];
+                    pl[k].m.mem_offset = b->index * EMU_OFFSET_STEP + k * EMU_PLANE_STEP;
+                }
+                b->length = (uint32_t)((int)np + emu.querybuf_planes_delta);
+                return 0;
+            }
             b->length = eb->len - emu.short_length;
             b->m.offset = b->index * EMU_OFFSET_STEP;
-            b->flags = eb->state == B_QUEUED ? V4L2_BUF_FLAG_QUEUED : 0;
             return 0;
         }
         if (eb->state != B_IDLE)
@@ -535,7 +678,7 @@ static int emu_ioctl(void *user, int fd, unsigned long req, void *arg)
     }
     if (req == VIDIOC_STREAMON || req == VIDIOC_STREAMOFF) {
         uint32_t i;
-        if (*(int *)arg != V4L2_BUF_TYPE_VIDEO_CAPTURE)
+        if (*(int *)arg != (int)emu_type())
             return -EINVAL;
         if (emu.owner != fd)
             return -EBUSY;
@@ -612,7 +755,7 @@ static int emu_close(void *user, int fd)
 static int emu_mmap(void *user, size_t length, int prot, int flags, int fd, int64_t offset,
                     void **addr)
 {
-    uint32_t idx;
+    uint32_t idx, k;
     void *p;
     int i, r;
     (void)user;
@@ -622,19 +765,28 @@ static int emu_mmap(void *user, size_t length, int prot, int flags, int fd, int6
         return r;
     if (emu.unplugged)
         return -ENODEV;
-    if (offset < 0 || (uint64_t)offset % EMU_OFFSET_STEP != 0 || !(flags & MAP_SHARED))
+    if (offset < 0 || (uint64_t)offset % EMU_PLANE_STEP != 0 || !(flags & MAP_SHARED))
         return -EINVAL;
     idx = (uint32_t)((uint64_t)offset / EMU_OFFSET_STEP);
-    if (idx >= emu.nbuf || length > emu.buf[idx].len || emu.owner != fd)
+    k = (uint32_t)((uint64_t)offset % EMU_OFFSET_STEP / EMU_PLANE_STEP); /* plane */
+    if (idx >= emu.nbuf || emu.owner != fd ||
+        k >= (emu.mplane ? emu_nplanes(emu.cur.pixelformat) : 1))
         return -EINVAL;
-    p = mmap(NULL, length, prot, flags, emu.buf[idx].memfd, 0); /* the real call */
+    if (length > (k == 0 ? emu.buf[idx].len : emu.buf[idx].plen[k]))
+        return -EINVAL;
+    /* the real call */
+    p = mmap(NULL, length, prot, flags, k == 0 ? emu.buf[idx].memfd : emu.buf[idx].pfd[k], 0);
     if (p == MAP_FAILED)
         return -errno;
+    if (k > 0)
+        emu.chroma_maps++;
     for (i = 0; i < EMU_MAX_MAPS; i++)
         if (!emu.maps[i].addr) {
             emu.maps[i].addr = p;
             emu.maps[i].len = length;
             emu.maps[i].fd = fd;
+            emu.maps[i].buf = idx;
+            emu.maps[i].plane = k;
             emu.live_maps++;
             *addr = p;
             return 0;
@@ -831,6 +983,32 @@ static void open_start(int32_t pf, vvs_capture_format *got)
     vvs_capture_format want = fmt(pf, 0, 0);
     assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, got), VVS_OK);
     assert_int_equal(vvs_capture_start(&cap), VVS_OK);
+}
+
+/* Make the emulator a multi-planar-only driver listing one format. */
+static void emu_mplane(uint32_t fourcc)
+{
+    emu.mplane = 1;
+    emu.caps = V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING;
+    emu.formats[0] = fourcc;
+    emu.nformats = 1;
+    emu.cur.pixelformat = fourcc;
+}
+
+/* Which of the emulator's buffer mappings holds p: *plane, and p's offset
+ * from the start of that mapping (-1 when none does). */
+static int64_t emu_map_offset(const void *p, uint32_t *plane)
+{
+    int i;
+    const uint8_t *q = (const uint8_t *)p;
+    for (i = 0; i < EMU_MAX_MAPS; i++) {
+        const uint8_t *a = (const uint8_t *)emu.maps[i].addr;
+        if (a && q >= a && q < a + emu.maps[i].len) {
+            *plane = emu.maps[i].plane;
+            return (int64_t)(q - a);
+        }
+    }
+    return -1;
 }
 
 /* ===================================================================== */
@@ -1065,7 +1243,7 @@ static void test_capabilities(void **st)
     (void)st;
     emu.caps = V4L2_CAP_VIDEO_OUTPUT | V4L2_CAP_STREAMING;
     assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
-    emu.caps = V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING; /* not handled yet */
+    emu.caps = V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_READWRITE; /* no streaming I/O */
     assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
     emu.caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_READWRITE; /* no streaming I/O */
     assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
@@ -1513,6 +1691,334 @@ static void test_mjpeg(void **st)
 #endif
 }
 
+/* ---- multi-planar (emu_mplane) ---------------------------------------- */
+
+/* A multi-planar-only node: the _MPLANE type everywhere, the preference
+ * order over the plane layouts, single-planar when a node offers both. */
+static void test_mplane_negotiation(void **st)
+{
+    vvs_capture_format want, got;
+    vvs_frame fr;
+    (void)st;
+    emu_mplane(V4L2_PIX_FMT_YUYV);
+    emu.formats[1] = V4L2_PIX_FMT_RGB24;
+    emu.formats[2] = V4L2_PIX_FMT_NV12M;
+    emu.nformats = 3;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, &got), VVS_OK);
+    assert_int_equal(cam.internal.buf_type, V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE);
+    assert_int_equal(emu.cur.pixelformat, V4L2_PIX_FMT_NV12M); /* NV12 before YUYV */
+    assert_int_equal(cam.internal.num_planes, 2);
+    assert_int_equal(got.pixfmt, VVS_PIXFMT_NV12);
+    assert_int_equal(got.width, 640);
+    assert_int_equal(got.height, 480);
+    assert_int_equal(got.stride, 640);
+    assert_int_equal(got.pixel_stride, 1);
+    assert_int_equal(got.frame_bytes, 640 * 480); /* plane 0: the Y plane */
+    assert_int_equal(got.buffers, VVS_V4L2_DEFAULT_BUFFERS);
+    assert_int_equal(got.rate_num, 30); /* G_PARM with the _MPLANE type */
+    assert_int_equal(got.rate_den, 1);
+    /* one mapping per buffer, plane 0's; the chroma planes are never mapped */
+    assert_int_equal(emu.live_maps, VVS_V4L2_DEFAULT_BUFFERS);
+    assert_int_equal(emu.chroma_maps, 0);
+    assert_int_equal(vvs_capture_start(&cap), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    check_pixels(&fr, 0);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    /* the contiguous NV12 goes before NV12M */
+    emu.formats[3] = V4L2_PIX_FMT_NV12;
+    emu.nformats = 4;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, &got), VVS_OK);
+    assert_int_equal(emu.cur.pixelformat, V4L2_PIX_FMT_NV12);
+    assert_int_equal(cam.internal.num_planes, 1);
+    assert_int_equal(got.frame_bytes, 640 * 480 * 3 / 2);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    /* asked for YUV420, only YUV420M listed: three planes, one mapped each */
+    emu.formats[0] = V4L2_PIX_FMT_YUV420M;
+    emu.nformats = 1;
+    want = fmt(VVS_PIXFMT_YUV420, 320, 240);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_OK);
+    assert_int_equal(emu.cur.pixelformat, V4L2_PIX_FMT_YUV420M);
+    assert_int_equal(cam.internal.num_planes, 3);
+    assert_int_equal(got.pixfmt, VVS_PIXFMT_YUV420);
+    assert_int_equal(got.width, 320);
+    assert_int_equal(got.frame_bytes, 320 * 240);
+    assert_int_equal(emu.live_maps, VVS_V4L2_DEFAULT_BUFFERS);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    want.pixfmt = VVS_PIXFMT_GREY; /* not listed */
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_ERR_UNSUPPORTED);
+    assert_int_equal(emu.chroma_maps, 0);
+    /* a node offering both: single-planar (this emulator refuses _MPLANE) */
+    again();
+    emu.caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING;
+    open_start(VVS_PIXFMT_ANY, &got);
+    assert_int_equal(cam.internal.buf_type, V4L2_BUF_TYPE_VIDEO_CAPTURE);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    check_pixels(&fr, 0);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    /* device_caps decide: the driver captures single-planar, this node does not */
+    again();
+    emu_mplane(V4L2_PIX_FMT_GREY);
+    emu.caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING;
+    emu.device_caps = V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, &got), VVS_OK);
+    assert_int_equal(cam.internal.buf_type, V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE);
+    assert_int_equal(got.pixfmt, VVS_PIXFMT_GREY);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    /* a single-planar node never takes the multi-plane fourccs */
+    again();
+    emu.formats[0] = V4L2_PIX_FMT_NV12M;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    assert_int_equal(emu.opens, emu.closes);
+}
+
+/* Every readable format, one plane or several, with and without a header
+ * in front of the image: the luma view is plane 0's memory at data_offset,
+ * with the driver's bytesperline and the negotiated size. */
+static void test_mplane_formats(void **st)
+{
+    static const struct { uint32_t fourcc; int32_t pf, ps; uint32_t planes; } cases[] = {
+        {V4L2_PIX_FMT_GREY, VVS_PIXFMT_GREY, 1, 1},
+        {V4L2_PIX_FMT_YUYV, VVS_PIXFMT_YUYV, 2, 1},
+        {V4L2_PIX_FMT_NV12, VVS_PIXFMT_NV12, 1, 1},
+        {V4L2_PIX_FMT_YUV420, VVS_PIXFMT_YUV420, 1, 1},
+        {V4L2_PIX_FMT_NV12M, VVS_PIXFMT_NV12, 1, 2},
+        {V4L2_PIX_FMT_YUV420M, VVS_PIXFMT_YUV420, 1, 3},
+    };
+    static const uint32_t offsets[] = {0, 256};
+    size_t k, o;
+    (void)st;
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++)
+        for (o = 0; o < sizeof offsets / sizeof offsets[0]; o++) {
+            vvs_capture_format want = fmt(cases[k].pf, 300, 200), got;
+            vvs_frame fr;
+            uint32_t i, plane = 99;
+            setup(NULL);
+            emu_mplane(cases[k].fourcc);
+            emu.sizes[0][0] = 300;
+            emu.sizes[0][1] = 200;
+            emu.bpl_align = 64; /* padded rows */
+            emu.data_offset = offsets[o];
+            assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_OK);
+            assert_int_equal(emu.cur.pixelformat, cases[k].fourcc);
+            assert_int_equal(cam.internal.num_planes, cases[k].planes);
+            assert_int_equal(got.pixfmt, cases[k].pf);
+            assert_int_equal(got.pixel_stride, cases[k].ps);
+            assert_int_equal(got.stride, (int32_t)align_up(300u * (uint32_t)cases[k].ps, 64));
+            assert_int_equal(got.frame_bytes, emu.cur.sizeimage);
+            assert_int_equal(vvs_capture_start(&cap), VVS_OK);
+            for (i = 0; i < 2; i++) {
+                assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+                assert_int_equal(fr.sequence, i);
+                assert_int_equal(fr.image.width, 300);
+                assert_int_equal(fr.image.height, 200);
+                assert_int_equal(fr.image.stride, got.stride);
+                assert_int_equal(fr.image.pixel_stride, cases[k].ps);
+                assert_int_equal(fr.bytes_used, emu.cur.sizeimage); /* without the header */
+                assert_true(emu_map_offset(fr.image.data, &plane) == (int64_t)offsets[o]);
+                assert_int_equal(plane, 0);
+                check_pixels(&fr, i);
+                assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+            }
+            assert_int_equal(emu.live_maps, (int)emu.nbuf);
+            assert_int_equal(emu.chroma_maps, 0);
+            teardown(NULL);
+        }
+}
+
+/* Frames the port must not deliver, re-queued and counted: flagged, plane 0
+ * short, plane 0 overrunning its memory, data_offset beyond bytesused, and
+ * bytesused that leaves data_offset out.  A short chroma plane does not
+ * touch the Y view: that frame is delivered. */
+static void test_mplane_dropped(void **st)
+{
+    vvs_frame fr;
+    (void)st;
+    emu_mplane(V4L2_PIX_FMT_NV12M);
+    emu.data_offset = 128;
+    open_start(VVS_PIXFMT_ANY, NULL);
+    emu_script(1, EV_ERROR, 0);
+    emu_script(2, EV_SHORT, 0);
+    emu_script(3, EV_SHORT_CHROMA, 0);
+    emu_script(4, EV_OVERRUN, 0);
+    emu_script(5, EV_BADOFFSET, 0);
+    emu_script(6, EV_NOOFFSET, 0);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(fr.sequence, 0);
+    assert_int_equal(fr.dropped, 0);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(fr.sequence, 3);
+    assert_int_equal(fr.dropped, 2);
+    check_pixels(&fr, 3);
+    assert_int_equal(emu_queued(), VVS_V4L2_DEFAULT_BUFFERS - 1); /* only ours is out */
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(fr.sequence, 7);
+    assert_int_equal(fr.dropped, 3);
+    check_pixels(&fr, 7);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(emu_queued(), VVS_V4L2_DEFAULT_BUFFERS);
+    /* a dropped frame that cannot go back: the device left meanwhile */
+    emu_script(8, EV_ERROR, 0);
+    emu_inject_add(VIDIOC_QBUF, 1, ENODEV);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_ERR_NODEV);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+}
+
+/* Unplugged mid-stream on a multi-planar node. */
+static void test_mplane_unplug(void **st)
+{
+    vvs_frame fr, held;
+    (void)st;
+    emu_mplane(V4L2_PIX_FMT_NV12M);
+    emu.data_offset = 64;
+    open_start(VVS_PIXFMT_ANY, NULL);
+    emu_script(2, EV_UNPLUG, 0);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &held), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_ERR_NODEV);
+    assert_int_equal(vvs_capture_acquire(&cap, 0, &fr), VVS_ERR_NODEV);
+    check_pixels(&held, 0); /* still mapped, still readable */
+    assert_int_equal(vvs_capture_release(&cap, &held), VVS_ERR_NODEV);
+    assert_int_equal(vvs_capture_stop(&cap), VVS_OK);
+    assert_int_equal(vvs_capture_start(&cap), VVS_ERR_NODEV);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    assert_int_equal(emu.live_maps, 0);
+    assert_int_equal(emu.opens, emu.closes);
+    /* unplugged while the port waits in poll */
+    again();
+    emu_mplane(V4L2_PIX_FMT_GREY);
+    open_start(VVS_PIXFMT_ANY, NULL);
+    emu_script(0, EV_UNPLUG, 0);
+    assert_int_equal(vvs_capture_acquire(&cap, -1, &fr), VVS_ERR_NODEV);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+}
+
+/* A multi-planar driver whose numbers do not add up: refused at open with
+ * VVS_ERR_IO, everything undone. */
+static void test_mplane_bad_geometry(void **st)
+{
+    static const struct {
+        uint32_t fourcc;
+        int bad_bpl, bad_sizeimage, y_only, planes_delta, querybuf_delta;
+        uint32_t short_len;
+    } cases[] = {
+        {V4L2_PIX_FMT_GREY, 1, 0, 0, 0, 0, 0},    /* bytesperline < width */
+        {V4L2_PIX_FMT_GREY, 0, 1, 0, 0, 0, 0},    /* sizeimage 1 byte short */
+        {V4L2_PIX_FMT_NV12M, 0, 1, 0, 0, 0, 0},   /* Y plane's sizeimage short */
+        {V4L2_PIX_FMT_NV12, 0, 0, 1, 0, 0, 0},    /* contiguous NV12 sized as its Y */
+        {V4L2_PIX_FMT_YUV420, 0, 0, 1, 0, 0, 0},  /* the same for I420 */
+        {V4L2_PIX_FMT_GREY, 0, 0, 0, 1, 0, 0},    /* GREY in two planes */
+        {V4L2_PIX_FMT_GREY, 0, 0, 0, -1, 0, 0},   /* no plane at all */
+        {V4L2_PIX_FMT_NV12M, 0, 0, 0, -1, 0, 0},  /* NV12M in one plane */
+        {V4L2_PIX_FMT_NV12M, 0, 0, 0, 7, 0, 0},   /* more than VIDEO_MAX_PLANES */
+        {V4L2_PIX_FMT_NV12M, 0, 0, 0, 0, -1, 0},  /* QUERYBUF: buffers of 1 plane */
+        {V4L2_PIX_FMT_GREY, 0, 0, 0, 0, 0, 4096}, /* QUERYBUF: plane 0 < sizeimage */
+    };
+    size_t k;
+    (void)st;
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        setup(NULL);
+        emu_mplane(cases[k].fourcc);
+        emu.bad_bpl = cases[k].bad_bpl;
+        emu.bad_sizeimage = cases[k].bad_sizeimage;
+        emu.y_only_sizeimage = cases[k].y_only;
+        emu.planes_delta = cases[k].planes_delta;
+        emu.querybuf_planes_delta = cases[k].querybuf_delta;
+        emu.short_plane_len = cases[k].short_len;
+        if (vvs_capture_open(&cap, "/dev/video0", NULL, NULL) != VVS_ERR_IO)
+            fail_msg("case %u: a broken format was accepted", (unsigned)k);
+        assert_int_equal(cam.internal.state, 0);
+        assert_int_equal(emu.nbuf, 0);
+        assert_int_equal(emu.opens, emu.closes);
+        teardown(NULL);
+    }
+}
+
+static void test_mplane_mjpeg(void **st)
+{
+#ifdef VVS_WITH_TURBOJPEG
+    vvs_capture_format want = fmt(VVS_PIXFMT_ANY, 320, 240), got;
+    vvs_frame fr;
+    (void)st;
+    emu_mplane(V4L2_PIX_FMT_MJPEG);
+    emu.data_offset = 512;
+    cam.config.decode_buf = decode_mem;
+    cam.config.decode_len = sizeof decode_mem;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_OK);
+    assert_int_equal(got.pixfmt, VVS_PIXFMT_MJPEG);
+    assert_int_equal(vvs_capture_start(&cap), VVS_OK);
+    emu_script(1, EV_BADJPEG, 0); /* corrupts the header area, not the JPEG */
+    emu_script(2, EV_BADOFFSET, 0);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_ptr_equal(fr.image.data, decode_mem);
+    check_pixels_near(&fr, 0);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(fr.sequence, 1); /* the JPEG after the header is intact */
+    check_pixels_near(&fr, 1);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+    assert_int_equal(vvs_capture_acquire(&cap, 1000, &fr), VVS_OK);
+    assert_int_equal(fr.sequence, 3);
+    assert_int_equal(fr.dropped, 1);
+    assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);
+#else
+    (void)st;
+    skip();
+#endif
+}
+
+/* qemu-user answers V4L2 ioctls with ENOSYS where a kernel says ENOTTY:
+ * not a capture device either way. */
+static void test_enosys(void **st)
+{
+    vvs_capture_format want = fmt(VVS_PIXFMT_ANY, 0, 0), got;
+    vvs_frame fr;
+    (void)st;
+    emu.qemu_user = 1;
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    assert_int_equal(emu.opens, emu.closes);
+    emu.qemu_user = 0;
+    emu_inject_add(VIDIOC_QUERYCAP, 1, ENOSYS);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    again();
+    emu_inject_add(VIDIOC_QUERYCAP, 1, ENOTTY);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    again();
+    emu_inject_add(VIDIOC_QUERYCAP, 1, EIO); /* a failing device is still I/O */
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_IO);
+    /* later ioctls that do not exist: like ENOTTY (no mmap streaming, no formats) */
+    again();
+    emu_inject_add(VIDIOC_REQBUFS, 1, ENOSYS);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    again();
+    emu_inject_add(VIDIOC_ENUM_FMT, 1, ENOSYS);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", NULL, NULL), VVS_ERR_UNSUPPORTED);
+    assert_int_equal(emu.opens, emu.closes);
+    /* no G_PARM / S_PARM behind ENOSYS: as with ENOTTY */
+    again();
+    want.rate_num = 15;
+    want.rate_den = 1;
+    emu_inject_add(VIDIOC_G_PARM, 1, ENOSYS);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_OK);
+    assert_int_equal(got.rate_num, 0);
+    assert_int_equal(got.rate_den, 0);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    again();
+    emu_inject_add(VIDIOC_S_PARM, 1, ENOSYS);
+    assert_int_equal(vvs_capture_open(&cap, "/dev/video0", &want, &got), VVS_OK);
+    assert_int_equal(got.rate_num, 30); /* what the device runs */
+    assert_int_equal(got.rate_den, 1);
+    assert_int_equal(vvs_capture_close(&cap), VVS_OK);
+    /* mid-stream ENOSYS is a broken queue, not "unsupported" */
+    again();
+    open_start(VVS_PIXFMT_ANY, NULL);
+    emu_inject_add(VIDIOC_DQBUF, 1, ENOSYS);
+    assert_int_equal(vvs_capture_acquire(&cap, 100, &fr), VVS_ERR_IO);
+}
+
 /* The real system-call table, on nodes that exist on every machine. */
 static void test_real_syscalls(void **st)
 {
@@ -1599,6 +2105,13 @@ int main(void)
         T(test_state_errors),
         T(test_frame_rate),
         T(test_mjpeg),
+        T(test_mplane_negotiation),
+        T(test_mplane_formats),
+        T(test_mplane_dropped),
+        T(test_mplane_unplug),
+        T(test_mplane_bad_geometry),
+        T(test_mplane_mjpeg),
+        T(test_enosys),
         T(test_real_syscalls),
         T(test_real_device),
 #undef T

@@ -1,0 +1,570 @@
+/* fuzz_solver.c - fuzz target of the solvers fed arbitrary numbers.
+ *
+ * Input (little-endian host doubles, 8 bytes each; a short input reads as
+ * zeros past its end):
+ *   header, 16 bytes:
+ *     0 entry point (mod 5): pose_solve, pose_estimate, calib_single,
+ *       calib_solve, calibrate
+ *     1 model (mod 6: 4 and 5 give the invalid models 7 and -1)
+ *     2 views (calib_solve, calibrate): mod 6 (0 is refused); 255 = MAX_VIEWS + 1
+ *     3 points per view: mod 49; 254 = MAX_POINTS + 1; 255 = -1
+ *     4 step (mod 3: 2 is invalid)   5 max_iter 1 + (v mod 30); 255 = -1
+ *     6-7 opts.fix   8 flags (F_*)   9 work: reals short of the documented
+ *     length; 255 = NULL   10 mode (M_*)   11 overrides (mod 8)
+ *     12-13 width   14-15 height
+ *   reals: camera p[9], gain, tol; M_SYNTH: spacing, noise, 9 intrinsic
+ *   deltas; then per view (at most 5 distinct): M_SYNTH its true pose
+ *   [t r] (6), the initial pose (6 as [t r], M_SYNTH: added to the truth;
+ *   M_RAW_R: 12 raw R, t); then the points: raw (5 reals each) or, M_SYNTH,
+ *   projected from a grid through the camera and true pose, then the
+ *   overrides (view, point, field bytes and a real).
+ * Points, poses and the workspace are allocated at exactly their size, so
+ * ASan sees any access outside them.  Invariants checked: the status is a
+ * vvs error code; inputs are never written; on error the caller's camera,
+ * poses and ambiguity are bit-identical to before; on success every output
+ * is finite, the camera valid, the poses rotations, and a spent budget
+ * only reported with budget_ok.
+ *
+ * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()
+ * replays the files named on the command line.  `replay --make-corpus DIR`
+ * writes the seeds (valid problems of every entry point, checked to
+ * solve, and a few refused ones).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vvs.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+enum { E_POSE_SOLVE, E_POSE_ESTIMATE, E_CALIB_SINGLE, E_CALIB_SOLVE, E_CALIBRATE, E_COUNT };
+#define HDR 16
+#define MAX_NV 5 /* distinct views; more views reuse view 0's points */
+#define MAX_N 48
+#define F_TIE 1u
+#define F_BUDGET 2u
+#define F_NO_OPTS 4u
+#define F_NO_REP 8u
+#define F_NO_VREP 16u
+#define F_NULL_PTS 32u
+#define F_NULL_POSE 64u
+#define F_NULL_CAM 128u
+#define M_SYNTH 1u
+#define M_RAW_R 2u
+#define M_3D 4u
+#define M_NULL_AMB 8u
+
+typedef struct rd {
+    const uint8_t *p;
+    size_t n, i;
+} rd;
+
+static uint8_t rd_u8(rd *r) { return r->i < r->n ? r->p[r->i++] : 0; }
+
+static vvs_real to_real(double d)
+{
+#if VVS_REAL_IS_FLOAT
+    /* out-of-range double -> float conversion is undefined: saturate */
+    if (d > (double)FLT_MAX)
+        return (vvs_real)HUGE_VALF;
+    if (d < -(double)FLT_MAX)
+        return (vvs_real)-HUGE_VALF;
+#endif
+    return (vvs_real)d;
+}
+
+static vvs_real rd_real(rd *r)
+{
+    uint8_t b[8];
+    double d;
+    size_t k;
+    for (k = 0; k < 8; k++)
+        b[k] = rd_u8(r);
+    memcpy(&d, b, sizeof d);
+    return to_real(d);
+}
+
+static int finite_r(vvs_real x) { return (x - x) == VVS_R(0.0); }
+
+static int finite_n(const vvs_real *x, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n; k++)
+        if (!finite_r(x[k]))
+            return 0;
+    return 1;
+}
+
+static void fail(const char *what)
+{
+    fprintf(stderr, "fuzz_solver: invariant broken: %s\n", what);
+    abort();
+}
+
+/* Grid object points (3-D: three depth levels) seen through cam from the
+ * true pose; pixels the model maps exactly (a failed projection leaves the
+ * normalised point, i.e. garbage, which is fine: the solver must cope). */
+static void synth_points(const vvs_camera *cam, const vvs_real tv[6], vvs_real spacing,
+                         vvs_real noise, int solid, vvs_point *pts, int32_t n)
+{
+    vvs_pose T;
+    int32_t i, cols = 1;
+    while (cols * cols < n)
+        cols++;
+    vvs_pose_from_vec(tv, &T);
+    for (i = 0; i < n; i++) {
+        vvs_vec3 Xc;
+        vvs_vec2 xn, pix;
+        uint32_t hsh = (uint32_t)i * 2654435761u;
+        pts[i].obj.x = (vvs_real)(i % cols) * spacing;
+        pts[i].obj.y = (vvs_real)(i / cols) * spacing;
+        pts[i].obj.z = solid ? (vvs_real)((i * 7) % 3) * spacing : VVS_R(0.0);
+        vvs_pose_apply(&T, &pts[i].obj, &Xc);
+        xn.x = Xc.x / Xc.z;
+        xn.y = Xc.y / Xc.z;
+        if (!(Xc.z > VVS_R(0.0)) || vvs_camera_distort(cam, &xn, &pix) != VVS_OK)
+            pix = xn;
+        pix.x += noise * ((vvs_real)(hsh >> 20) / VVS_R(2048.0) - VVS_R(1.0));
+        pix.y += noise * ((vvs_real)((hsh >> 8) & 4095u) / VVS_R(2048.0) - VVS_R(1.0));
+        pts[i].img = pix;
+    }
+}
+
+static void set_field(vvs_point *p, int f, vvs_real x)
+{
+    switch (f) {
+    case 0: p->obj.x = x; break;
+    case 1: p->obj.y = x; break;
+    case 2: p->obj.z = x; break;
+    case 3: p->img.x = x; break;
+    default: p->img.y = x; break;
+    }
+}
+
+static void check_stats(const vvs_err_stats *s)
+{
+    if (!finite_r(s->mean_px) || !finite_r(s->rms_px) || !finite_r(s->std_px) || !finite_r(s->max_px))
+        fail("non-finite error statistics on success");
+}
+
+/* Fills the stack below the caller with a pattern, so a solver that reads
+ * (or copies out) an uninitialised local does so deterministically. */
+static void dirty_stack(void)
+{
+    volatile uint8_t junk[1 << 16];
+    size_t k;
+    for (k = 0; k < sizeof junk; k++)
+        junk[k] = 0xEE;
+}
+
+/* Decodes and runs one problem; returns the status. */
+static vvs_err run_one(const uint8_t *data, size_t size)
+{
+    rd r;
+    uint8_t h[HDR], flags, mode;
+    int entry, k;
+    vvs_model model;
+    int32_t nv, n, nb, na, v, i, nover;
+    vvs_camera cam, cam0, truth;
+    vvs_solve_opts opts, opts0;
+    vvs_real spacing = VVS_R(0.0), noise = VVS_R(0.0), amb, amb0;
+    vvs_point *pts[MAX_NV], *pts0[MAX_NV];
+    vvs_view *views;
+    vvs_pose *poses, *poses0;
+    vvs_report rep;
+    vvs_view_report *vrep;
+    vvs_real *work = NULL;
+    size_t work_len = 0, psz;
+    vvs_err e;
+
+    r.p = data;
+    r.n = size;
+    r.i = 0;
+    for (k = 0; k < HDR; k++)
+        h[k] = rd_u8(&r);
+    entry = h[0] % E_COUNT;
+    {
+        static const int32_t models[6] = {0, 1, 2, 3, 7, -1};
+        model = (vvs_model)models[h[1] % 6];
+    }
+    if (entry >= E_CALIB_SOLVE)
+        nv = h[2] == 255 ? VVS_MAX_VIEWS + 1 : h[2] % (MAX_NV + 1);
+    else
+        nv = 1;
+    n = h[3] == 255 ? -1 : h[3] == 254 ? VVS_MAX_POINTS + 1 : h[3] % (MAX_N + 1);
+    flags = h[8];
+    mode = h[10];
+    memset(&opts, 0, sizeof opts);
+    opts.step = (vvs_step)(h[4] % 3);
+    opts.max_iter = h[5] == 255 ? -1 : 1 + h[5] % 30;
+    opts.fix = (uint32_t)h[6] | (uint32_t)h[7] << 8;
+    opts.tie_aspect = (flags & F_TIE) != 0;
+    opts.budget_ok = (flags & F_BUDGET) != 0;
+    memset(&cam, 0, sizeof cam);
+    cam.model = model;
+    cam.width = h[12] | h[13] << 8;
+    cam.height = h[14] | h[15] << 8;
+    for (k = 0; k < VVS_CAM_MAX_PARAMS; k++)
+        cam.p[k] = rd_real(&r);
+    opts.gain = rd_real(&r);
+    opts.tol = rd_real(&r);
+    truth = cam;
+    if (mode & M_SYNTH) {
+        spacing = rd_real(&r);
+        noise = rd_real(&r);
+        for (k = 0; k < VVS_CAM_MAX_PARAMS; k++)
+            cam.p[k] += rd_real(&r);
+    }
+
+    nb = nv < MAX_NV ? (nv > 0 ? nv : 1) : MAX_NV;
+    na = n > 0 ? n : 1;
+    psz = sizeof(vvs_point) * (size_t)na;
+    views = malloc(sizeof(vvs_view) * (size_t)(nv > 0 ? nv : 1));
+    poses = malloc(sizeof(vvs_pose) * (size_t)(nv > 0 ? nv : 1));
+    poses0 = malloc(sizeof(vvs_pose) * (size_t)(nv > 0 ? nv : 1));
+    vrep = malloc(sizeof(vvs_view_report) * (size_t)(nv > 0 ? nv : 1));
+    if (!views || !poses || !poses0 || !vrep)
+        abort();
+    memset(poses, 0, sizeof(vvs_pose) * (size_t)(nv > 0 ? nv : 1));
+    for (v = 0; v < nb; v++) {
+        vvs_real tv[6], iv[12];
+        pts[v] = malloc(psz);
+        pts0[v] = malloc(psz);
+        if (!pts[v] || !pts0[v])
+            abort();
+        memset(pts[v], 0, psz);
+        for (k = 0; k < 6; k++)
+            tv[k] = (mode & M_SYNTH) ? rd_real(&r) : VVS_R(0.0);
+        for (k = 0; k < ((mode & M_RAW_R) ? 12 : 6); k++)
+            iv[k] = rd_real(&r);
+        if (v < nv) {
+            if (mode & M_RAW_R) {
+                for (k = 0; k < 9; k++)
+                    poses[v].R.m[k / 3][k % 3] = iv[k];
+                poses[v].t.x = iv[9];
+                poses[v].t.y = iv[10];
+                poses[v].t.z = iv[11];
+            } else {
+                for (k = 0; k < 6; k++)
+                    iv[k] += tv[k];
+                vvs_pose_from_vec(iv, &poses[v]);
+            }
+        }
+        if (mode & M_SYNTH)
+            synth_points(&truth, tv, spacing, noise, (mode & M_3D) != 0, pts[v], na);
+        else
+            for (i = 0; i < na && n > 0 && n <= MAX_N; i++) {
+                pts[v][i].obj.x = rd_real(&r);
+                pts[v][i].obj.y = rd_real(&r);
+                pts[v][i].obj.z = rd_real(&r);
+                pts[v][i].img.x = rd_real(&r);
+                pts[v][i].img.y = rd_real(&r);
+            }
+    }
+    nover = (mode & M_SYNTH) ? h[11] % 8 : 0;
+    for (k = 0; k < nover; k++) {
+        int32_t bv = rd_u8(&r) % nb, bi = rd_u8(&r) % na;
+        int f = rd_u8(&r) % 5;
+        set_field(&pts[bv][bi], f, rd_real(&r));
+    }
+    for (v = 0; v < nv; v++) {
+        views[v].pts = pts[v < nb ? v : 0];
+        views[v].n = n;
+        if (v >= nb)
+            poses[v] = poses[0];
+    }
+    if (h[9] != 255 && entry >= E_CALIB_SOLVE) {
+        size_t full = VVS_CALIB_WORK_LEN(nv > 0 ? nv : 1);
+        work_len = full > h[9] ? full - h[9] : 0;
+        work = malloc(work_len ? work_len * sizeof(vvs_real) : 1);
+        if (!work)
+            abort();
+        memset(work, 0x5A, work_len * sizeof(vvs_real)); /* garbage the solver must not read */
+    }
+
+    /* snapshots */
+    cam0 = cam;
+    opts0 = opts;
+    memcpy(poses0, poses, sizeof(vvs_pose) * (size_t)(nv > 0 ? nv : 1));
+    for (v = 0; v < nb; v++)
+        memcpy(pts0[v], pts[v], psz);
+    memset(&amb, 0x77, sizeof amb);
+    amb0 = amb;
+    memset(&rep, 0xEE, sizeof rep);
+
+    {
+        vvs_camera *pc = (flags & F_NULL_CAM) ? NULL : &cam;
+        const vvs_point *pp = (flags & F_NULL_PTS) ? NULL : pts[0];
+        const vvs_view *pv = (flags & F_NULL_PTS) ? NULL : views;
+        vvs_pose *ppose = (flags & F_NULL_POSE) ? NULL : poses;
+        const vvs_solve_opts *po = (flags & F_NO_OPTS) ? NULL : &opts;
+        vvs_report *pr = (flags & F_NO_REP) ? NULL : &rep;
+        vvs_view_report *pvr = (flags & F_NO_VREP) ? NULL : vrep;
+        dirty_stack(); /* where the entry's frames will be */
+        switch (entry) {
+        case E_POSE_SOLVE:
+            e = vvs_pose_solve(pc, pp, n, po, ppose, pr);
+            break;
+        case E_POSE_ESTIMATE:
+            e = vvs_pose_estimate(pc, pp, n, po, ppose, pr, (mode & M_NULL_AMB) ? NULL : &amb);
+            break;
+        case E_CALIB_SINGLE:
+            e = vvs_calib_single(pc, pp, n, po, ppose, pr);
+            break;
+        case E_CALIB_SOLVE:
+            e = vvs_calib_solve(pc, pv, nv, ppose, po, h[9] == 255 ? NULL : work, work_len, pr, pvr);
+            break;
+        default:
+            e = vvs_calibrate(pc, pv, nv, ppose, po, h[9] == 255 ? NULL : work, work_len, pr, pvr);
+            break;
+        }
+    }
+
+    if (!(e <= VVS_OK && e >= VVS_ERR_BUSY))
+        fail("status is not a vvs error code");
+    if (memcmp(&opts, &opts0, sizeof opts) != 0)
+        fail("options written");
+    for (v = 0; v < nb; v++)
+        if (memcmp(pts[v], pts0[v], psz) != 0)
+            fail("points written");
+    for (v = 0; v < nv; v++)
+        if (views[v].pts != pts[v < nb ? v : 0] || views[v].n != n)
+            fail("views written");
+    /* the report is written on every return (pose.h, solve.h) */
+    if (!(flags & F_NO_REP) && ((uint32_t)rep.termination > (uint32_t)VVS_TERM_SINGULAR ||
+                                rep.iterations < 0 || rep.n_unknowns < 0 || rep.err.n < 0))
+        fail("report not written");
+    if (e != VVS_OK || entry <= E_POSE_ESTIMATE) {
+        /* failure, or a const camera: bit-identical */
+        if (memcmp(&cam, &cam0, sizeof cam) != 0)
+            fail(e != VVS_OK ? "camera written on error" : "const camera written");
+    }
+    if (e != VVS_OK) {
+        if (memcmp(poses, poses0, sizeof(vvs_pose) * (size_t)(nv > 0 ? nv : 1)) != 0)
+            fail("pose written on error");
+        if (memcmp(&amb, &amb0, sizeof amb) != 0)
+            fail("ambiguity written on error");
+    } else {
+        if (vvs_camera_check(&cam) != VVS_OK)
+            fail("invalid camera on success");
+        for (v = 0; v < nv; v++) {
+            vvs_real pv6[6];
+            if (vvs_pose_to_vec(&poses[v], pv6) != VVS_OK || !finite_n(pv6, 6))
+                fail("pose not a finite rotation on success");
+        }
+        if (entry == E_POSE_ESTIMATE && !(mode & M_NULL_AMB) && !(finite_r(amb) && amb >= VVS_R(0.0)))
+            fail("ambiguity not finite on success");
+        if (!(flags & F_NO_REP)) {
+            check_stats(&rep.err);
+            if (!finite_r(rep.sigma_px) || !finite_r(rep.cond) || !finite_r(rep.initial_mean_px) ||
+                !finite_n(rep.stddev_p, VVS_CAM_MAX_PARAMS) || !finite_n(rep.stddev_pose, 6))
+                fail("non-finite report on success");
+            if (rep.termination != VVS_TERM_CONVERGED &&
+                !(rep.termination == VVS_TERM_MAX_ITER && opts.budget_ok && !(flags & F_NO_OPTS)))
+                fail("success without convergence");
+        }
+        if (entry >= E_CALIB_SOLVE && !(flags & F_NO_VREP))
+            for (v = 0; v < nv; v++) {
+                check_stats(&vrep[v].err);
+                if (!finite_n(vrep[v].stddev_pose, 6))
+                    fail("non-finite view report on success");
+            }
+    }
+
+    for (v = 0; v < nb; v++) {
+        free(pts[v]);
+        free(pts0[v]);
+    }
+    free(views);
+    free(poses);
+    free(poses0);
+    free(vrep);
+    free(work);
+    return e;
+}
+
+static int g_ok; /* successes, reported by the replay */
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (run_one(data, size) == VVS_OK)
+        g_ok++;
+    return 0;
+}
+
+#ifndef VVS_LIBFUZZER
+/* ---- seed corpus ---- */
+typedef struct wr {
+    uint8_t b[8192];
+    size_t n;
+} wr;
+
+static void put_real(wr *w, double d)
+{
+    if (w->n + 8 > sizeof w->b)
+        abort();
+    memcpy(w->b + w->n, &d, 8);
+    w->n += 8;
+}
+
+typedef struct seed {
+    const char *name;
+    uint8_t hdr[HDR];
+    double cam[9], gain, tol, spacing, noise, dcam[9];
+    double truth[6], step[6]; /* view 0; view v turns by v * 0.25 rad about x and y */
+    int raw; /* write the synthesized points raw (mode without M_SYNTH) */
+    int over_nan;
+    vvs_err expect;
+} seed;
+
+static size_t encode(const seed *s, wr *w)
+{
+    int k, v, i, nv;
+    uint8_t hdr[HDR];
+    memcpy(hdr, s->hdr, HDR);
+    w->n = 0;
+    if (s->raw)
+        hdr[10] = (uint8_t)(hdr[10] & ~M_SYNTH);
+    if (s->over_nan)
+        hdr[11] = 1;
+    memcpy(w->b, hdr, HDR);
+    w->n = HDR;
+    for (k = 0; k < 9; k++)
+        put_real(w, s->cam[k]);
+    put_real(w, s->gain);
+    put_real(w, s->tol);
+    if (!s->raw) {
+        put_real(w, s->spacing);
+        put_real(w, s->noise);
+        for (k = 0; k < 9; k++)
+            put_real(w, s->dcam[k]);
+    }
+    nv = hdr[0] % E_COUNT >= E_CALIB_SOLVE ? hdr[2] % (MAX_NV + 1) : 1;
+    for (v = 0; v < nv; v++) {
+        double tv[6];
+        memcpy(tv, s->truth, sizeof tv);
+        tv[3] += 0.25 * v;
+        tv[4] -= 0.2 * v;
+        tv[0] -= 0.02 * v;
+        if (!s->raw)
+            for (k = 0; k < 6; k++)
+                put_real(w, tv[k]);
+        for (k = 0; k < 6; k++)
+            put_real(w, s->raw ? tv[k] + s->step[k] : s->step[k]);
+        if (s->raw) {
+            vvs_camera c;
+            vvs_real rv[6];
+            vvs_point p[MAX_N];
+            int32_t n = hdr[3] % (MAX_N + 1);
+            memset(&c, 0, sizeof c);
+            c.model = (vvs_model)(hdr[1] % 6);
+            for (k = 0; k < 9; k++)
+                c.p[k] = (vvs_real)s->cam[k];
+            for (k = 0; k < 6; k++)
+                rv[k] = (vvs_real)tv[k];
+            synth_points(&c, rv, (vvs_real)s->spacing, (vvs_real)s->noise, (hdr[10] & M_3D) != 0, p, n);
+            for (i = 0; i < n; i++) {
+                put_real(w, (double)p[i].obj.x);
+                put_real(w, (double)p[i].obj.y);
+                put_real(w, (double)p[i].obj.z);
+                put_real(w, (double)p[i].img.x);
+                put_real(w, (double)p[i].img.y);
+            }
+        }
+    }
+    if (s->over_nan) {
+        w->b[w->n++] = 0;
+        w->b[w->n++] = 3;
+        w->b[w->n++] = 4; /* img.y of point 3 */
+        put_real(w, nan(""));
+    }
+    return w->n;
+}
+
+static int make_corpus(const char *dir)
+{
+    /* header: entry model nv n step iter fix(2) flags work mode over w(2) h(2) */
+#define CAM_P 600, 604, 320, 240
+    static const seed seeds[] = {
+        {"pose_solve", {0, 0, 1, 12, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.03, 0.4, 0.2, -0.1, 0.05}, {0.01, -0.01, 0.02, 0.05, 0.03, -0.02}, 0, 0, VVS_OK},
+        {"pose_solve_raw", {0, 0, 1, 12, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.03, 0.4, 0.2, -0.1, 0.05}, {0.01, -0.01, 0.02, 0.05, 0.03, -0.02}, 1, 0, VVS_OK},
+        {"pose_solve_gain", {0, 3, 1, 16, 1, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, -0.2, 0.05, 0.001, -0.0005, 0}, 0.9, 0, 0.03, 0.0, {0},
+         {-0.045, -0.045, 0.5, 0.3, 0.2, 0.1}, {0.002, 0.001, 0.003, 0.01, -0.01, 0.005}, 0, 0, VVS_OK},
+        {"pose_estimate_brown", {1, 3, 1, 20, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, -0.2, 0.05, 0.001, -0.0005, 0}, 0, 0, 0.025, 0.1, {0},
+         {-0.05, -0.05, 0.45, 0.35, -0.2, 0.4}, {0}, 0, 0, VVS_OK},
+        {"pose_estimate_radial_3d", {1, 1, 1, 24, 0, 29, 0, 0, 0, 0, M_SYNTH | M_3D, 0, 128, 2, 224, 1},
+         {CAM_P, -4e-7, 0, 0, 0, 0}, 0, 0, 0.02, 0.05, {0},
+         {-0.04, -0.04, 0.5, 0.5, 0.4, 0.1}, {0}, 0, 0, VVS_OK},
+        {"calib_single_3d", {2, 0, 1, 30, 0, 29, 0, 0, 0, 0, M_SYNTH | M_3D, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.02, 0.0, {15, -10, 5, -5, 0, 0, 0, 0, 0},
+         {-0.05, -0.05, 0.5, 0.5, 0.4, 0.1}, {0.005, -0.005, 0.01, 0.02, 0.01, -0.01}, 0, 0, VVS_OK},
+        {"calib_solve_brown", {3, 3, 3, 16, 0, 29, 0xF0, 0x01, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {8, -6, 4, -3, 0, 0, 0, 0, 0},
+         {-0.045, -0.045, 0.45, 0.3, 0.2, 0.1}, {0.003, -0.002, 0.005, 0.01, 0.01, -0.01}, 0, 0, VVS_OK},
+        {"calibrate_perspective", {4, 0, 4, 16, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.045, 0.45, 0.3, 0.2, 0.1}, {0}, 0, 0, VVS_OK},
+        {"calibrate_short_work", {4, 0, 3, 16, 0, 29, 0, 0, 0, 1, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.045, 0.45, 0.3, 0.2, 0.1}, {0}, 0, 0, VVS_ERR_CAPACITY},
+        {"pose_solve_nan_pixel", {0, 0, 1, 12, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.03, 0.4, 0.2, -0.1, 0.05}, {0.01, -0.01, 0.02, 0.05, 0.03, -0.02}, 0, 1,
+         VVS_ERR_NONFINITE},
+        {"pose_solve_three_points", {0, 0, 1, 3, 0, 29, 0, 0, 0, 0, M_SYNTH, 0, 128, 2, 224, 1},
+         {CAM_P, 0, 0, 0, 0, 0}, 0, 0, 0.03, 0.0, {0},
+         {-0.045, -0.03, 0.4, 0.2, -0.1, 0.05}, {0}, 0, 0, VVS_ERR_TOO_FEW_POINTS},
+    };
+#undef CAM_P
+    size_t s;
+    for (s = 0; s < sizeof seeds / sizeof seeds[0]; s++) {
+        static wr w;
+        char name[512];
+        FILE *f;
+        size_t n = encode(&seeds[s], &w);
+        vvs_err e = run_one(w.b, n);
+        if (e != seeds[s].expect) {
+            fprintf(stderr, "fuzz_solver: seed %s gives %s, not %s\n", seeds[s].name, vvs_strerror(e),
+                    vvs_strerror(seeds[s].expect));
+            return 1;
+        }
+        snprintf(name, sizeof name, "%s/%s.bin", dir, seeds[s].name);
+        f = fopen(name, "wb");
+        if (!f || fwrite(w.b, 1, n, f) != n)
+            return 1;
+        fclose(f);
+    }
+    printf("fuzz_solver: wrote %d seeds to %s\n", (int)s, dir);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int i;
+    static uint8_t buf[1 << 20];
+    if (argc == 3 && strcmp(argv[1], "--make-corpus") == 0)
+        return make_corpus(argv[2]);
+    for (i = 1; i < argc; i++) {
+        FILE *f = fopen(argv[i], "rb");
+        size_t n;
+        if (!f) {
+            perror(argv[i]);
+            return 1;
+        }
+        n = fread(buf, 1, sizeof buf, f);
+        fclose(f);
+        LLVMFuzzerTestOneInput(buf, n);
+    }
+    printf("fuzz_solver: replayed %d input%s, %d solved\n", argc - 1, argc == 2 ? "" : "s", g_ok);
+    return 0;
+}
+#endif
