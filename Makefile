@@ -50,7 +50,7 @@ CORE_OBJ := $(patsubst ./src/%.c,$(BUILDDIR)/src/%.o,$(VVS_CORE_SRC))
 # Host side: file formats and CLI helpers (examples/common), the tool.
 HOST_SRC := $(sort $(wildcard examples/common/*.c))
 HOST_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(HOST_SRC))
-HOSTLIB := $(BUILDDIR)/libvvshost.a
+HOSTLIB := $(BUILDDIR)/libhost.a
 CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
 CLI := $(BUILDDIR)/vvs
 
@@ -70,7 +70,7 @@ TEST_LIBS := -lcmocka -lm
 # rules and may append to TEST_BIN, TEST_SH and CHECK_EXTRA (targets that
 # `make check` runs after the host suites).
 CHECK_EXTRA :=
-# What the vvs tool links beyond libvvshost and libvvs (mk/tool.mk fills them).
+# What the vvs tool links beyond libhost and libvvs (mk/tool.mk fills them).
 CLI_EXTRA_LIBS :=
 CLI_EXTRA_LDLIBS :=
 # Debian packages the test suite needs (installed by deps-test when missing);

@@ -55,9 +55,9 @@ deps-bench:
 # the core and the host helpers (synth.c) in the bench's own build dir, by a
 # sub-make whose BUILDDIR is that dir (there the top Makefile's rules apply)
 ifneq ($(BUILDDIR),$(BENCH_LIBDIR))
-$(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libvvshost.a: FORCE_BENCH_LIB
+$(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libhost.a: FORCE_BENCH_LIB
 	+@$(MAKE) --no-print-directory BUILDDIR=$(BENCH_LIBDIR) VVS_REAL=double DEBUG=0 SAN=0 \
-	  $(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libvvshost.a
+	  $(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libhost.a
 .PHONY: FORCE_BENCH_LIB
 FORCE_BENCH_LIB:
 endif
@@ -66,8 +66,8 @@ $(BENCH_DIR)/obj/%.o: tests/bench/%.cpp | deps-bench
 	@mkdir -p $(dir $@)
 	$(CXX) $(VVS_CFLAGS) -Iexamples/common $(BENCH_PEER_CFLAGS) $(BENCH_CXXFLAGS) -MMD -MP -c $< -o $@
 
-$(BENCH_BIN): $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvshost.a $(BENCH_LIBDIR)/libvvs.a
-	$(CXX) $(BENCH_CXXFLAGS) $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvshost.a $(BENCH_LIBDIR)/libvvs.a $(BENCH_LDLIBS) -o $@
+$(BENCH_BIN): $(BENCH_OBJ) $(BENCH_LIBDIR)/libhost.a $(BENCH_LIBDIR)/libvvs.a
+	$(CXX) $(BENCH_CXXFLAGS) $(BENCH_OBJ) $(BENCH_LIBDIR)/libhost.a $(BENCH_LIBDIR)/libvvs.a $(BENCH_LDLIBS) -o $@
 
 $(BENCH_SHIM): tests/bench/hwy_shim.c
 	@mkdir -p $(dir $@)
@@ -88,7 +88,7 @@ define bench_run
 	  --command "$(3)" $(if $(BENCH_MACHINE),--machine "$(BENCH_MACHINE)") $(4)
 endef
 
-bench: bench-build
+bench: bench-build bench-detect
 	$(call bench_run,$(BENCH_DIR),$(BENCH_SEL),make bench$(if $(BENCH_FILTER), BENCH_FILTER="$(BENCH_FILTER)"))
 	@echo "bench: table in $(BENCH_DIR)/results.md (make bench-publish copies it to tests/bench/RESULTS.md)"
 

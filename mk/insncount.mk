@@ -14,7 +14,7 @@
 INSN_FW_TARGETS ?= m4f-float m7-double m0p-float m7-float
 INSN_LINUX_TARGETS ?= aarch64-double host-double host-float
 INSN_BUILD := build/insn
-INSN_PLUGIN_SRC ?= /work/shared/tools/qemu-insn-count/qemu_insn_count.c
+INSN_PLUGIN_SRC ?= tests/footprint/qemu_insn_count.c
 INSN_PLUGIN := $(INSN_BUILD)/libinsncount.so
 INSN_PY := /usr/bin/python3 -B tests/footprint/insncount.py
 INSN_QEMU_m4f := qemu-system-arm -M mps2-an386

@@ -1,13 +1,13 @@
 # ports.mk - capture ports (host side) and their tests.
 #
-#   $(BUILDDIR)/libvvsports.a      common dispatch, V4L2, fake, file ports (C99)
-#   $(BUILDDIR)/libvvslibcamera.a  libcamera port (C++17), only when
-#                                  `pkg-config libcamera` works
+#   $(BUILDDIR)/libports.a      common dispatch, V4L2, fake, file ports (C99)
+#   $(BUILDDIR)/liblcport.a     libcamera port (C++17), only when
+#                               `pkg-config libcamera` works
 #
 # Knobs: VVS_WITH_TURBOJPEG=0|1 (default: 1 when pkg-config finds
 #        libturbojpeg) decodes MJPEG in the V4L2 port and the file port.
 #        VVS_WITH_LIBCAMERA=0|1 (default: 1 when pkg-config finds libcamera).
-# A program using the ports links  libvvsports.a [libvvslibcamera.a] libvvs.a
+# A program using the ports links  libports.a [liblcport.a] libvvs.a
 # plus $(PORTS_LDLIBS).
 
 # First rule of the fragment, so the default goal stays `all`.
@@ -22,7 +22,7 @@ endif
 
 PORTS_SRC := $(sort $(wildcard ports/common/*.c ports/v4l2/*.c ports/fake/*.c ports/file/*.c))
 PORTS_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(PORTS_SRC))
-PORTSLIB := $(BUILDDIR)/libvvsports.a
+PORTSLIB := $(BUILDDIR)/libports.a
 PORTS_DEFS :=
 PORTS_LDLIBS :=
 ifeq ($(VVS_WITH_TURBOJPEG),1)
@@ -40,7 +40,7 @@ $(PORTSLIB): $(PORTS_OBJ)
 # applies to vvs code only.
 LIBCAMERA_SRC := $(sort $(wildcard ports/libcamera/*.cpp))
 LIBCAMERA_OBJ := $(patsubst %.cpp,$(BUILDDIR)/%.o,$(LIBCAMERA_SRC))
-LIBCAMERALIB := $(BUILDDIR)/libvvslibcamera.a
+LIBCAMERALIB := $(BUILDDIR)/liblcport.a
 ifeq ($(VVS_WITH_LIBCAMERA),1)
 LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell pkg-config --cflags libcamera))
 LIBCAMERA_LIBS := $(shell pkg-config --libs libcamera) -lpthread

@@ -1,4 +1,4 @@
-# tool.mk - what the vvs tool links beyond libvvshost + libvvs: image
+# tool.mk - what the vvs tool links beyond libhost + libvvs: image
 # formats and the capture ports (issues 4 and 5).
 #
 # Knobs: VVS_WITH_PNG=0|1 (default: 1 when pkg-config finds libpng, 0 when

@@ -2,7 +2,7 @@
  *
  *   static vvs_libcamera cam;                  // zeroed: closed, defaults
  *   vvs_capture cap;
- *   err = vvs_libcamera_capture(&cam, &cap);   // link libvvslibcamera.a, -lcamera
+ *   err = vvs_libcamera_capture(&cam, &cap);   // link liblcport.a, -lcamera
  *   err = vvs_capture_open(&cap, NULL, &want, &got);   // NULL: the first camera
  *
  * Theory:

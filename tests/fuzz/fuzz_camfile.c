@@ -57,21 +57,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 }
 
 #ifndef VVS_LIBFUZZER
+#include "replay.h"
 int main(int argc, char **argv)
 {
-    int i;
-    for (i = 1; i < argc; i++) {
-        FILE *f = fopen(argv[i], "rb");
-        static uint8_t buf[1 << 20];
-        size_t n;
-        if (!f) {
-            perror(argv[i]);
-            return 1;
-        }
-        n = fread(buf, 1, sizeof buf, f);
-        fclose(f);
-        LLVMFuzzerTestOneInput(buf, n);
-    }
+    if (fuzz_replay_files(argc, argv) != 0)
+        return 1;
     printf("fuzz_camfile: replayed %d input%s\n", argc - 1, argc == 2 ? "" : "s");
     return 0;
 }

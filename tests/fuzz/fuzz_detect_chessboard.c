@@ -101,6 +101,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 }
 
 #ifndef VVS_LIBFUZZER
+#include "replay.h"
 /* Seed corpus: rendered boards (160 x 120 and 192 x 144), plain, YUYV-like
  * and padded, plus a few degenerate headers. */
 static int make_corpus(const char *dir)
@@ -199,21 +200,10 @@ static int make_corpus(const char *dir)
 
 int main(int argc, char **argv)
 {
-    int i;
-    static uint8_t buf[1 << 21];
     if (argc == 3 && strcmp(argv[1], "--make-corpus") == 0)
         return make_corpus(argv[2]);
-    for (i = 1; i < argc; i++) {
-        FILE *f = fopen(argv[i], "rb");
-        size_t n;
-        if (!f) {
-            perror(argv[i]);
-            return 1;
-        }
-        n = fread(buf, 1, sizeof buf, f);
-        fclose(f);
-        LLVMFuzzerTestOneInput(buf, n);
-    }
+    if (fuzz_replay_files(argc, argv) != 0)
+        return 1;
     printf("fuzz_detect_chessboard: replayed %d input%s, %d board%s found\n", argc - 1,
            argc == 2 ? "" : "s", g_found, g_found == 1 ? "" : "s");
     return 0;

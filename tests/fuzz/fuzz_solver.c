@@ -396,6 +396,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 }
 
 #ifndef VVS_LIBFUZZER
+#include "replay.h"
 /* ---- seed corpus ---- */
 typedef struct wr {
     uint8_t b[8192];
@@ -549,21 +550,10 @@ static int make_corpus(const char *dir)
 
 int main(int argc, char **argv)
 {
-    int i;
-    static uint8_t buf[1 << 20];
     if (argc == 3 && strcmp(argv[1], "--make-corpus") == 0)
         return make_corpus(argv[2]);
-    for (i = 1; i < argc; i++) {
-        FILE *f = fopen(argv[i], "rb");
-        size_t n;
-        if (!f) {
-            perror(argv[i]);
-            return 1;
-        }
-        n = fread(buf, 1, sizeof buf, f);
-        fclose(f);
-        LLVMFuzzerTestOneInput(buf, n);
-    }
+    if (fuzz_replay_files(argc, argv) != 0)
+        return 1;
     printf("fuzz_solver: replayed %d input%s, %d solved\n", argc - 1, argc == 2 ? "" : "s", g_ok);
     return 0;
 }

@@ -352,7 +352,13 @@ static void test_across_processes(void **state)
     int fd[2], status = 0;
     size_t k, got = 0;
     pid_t pid;
+    const char *emu = getenv("VVS_TEST_EMULATED");
     (void)state;
+    if (emu && emu[0] == '1') {
+        /* qemu-user: a forked guest deadlocks in the emulator's own threads */
+        print_message("skipped under emulation (fork)\n");
+        skip();
+    }
     assert_int_equal(pipe(fd), 0);
     pid = fork();
     assert_true(pid >= 0);
