@@ -100,6 +100,8 @@ $(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
 
+# aarch64-linux-gnu-gcc 12 (float) ICEs vectorising a reduction in this test
+$(BUILDDIR)/tests/test_pose_engine: TEST_CPPFLAGS += -fno-tree-vectorize
 $(BUILDDIR)/tests/%: tests/unit/%.c $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CFLAGS) -Wno-missing-prototypes $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
