@@ -21,6 +21,7 @@ EXEC ?=
 
 VVS_DIR := .
 include vvs.mk
+include mk/deps.mk
 
 CCNAME := $(notdir $(firstword $(CC)))
 BUILDDIR ?= build/$(CCNAME)-$(VVS_REAL)$(if $(filter 1,$(SAN)),-san)$(if $(filter 1,$(DEBUG)),-dbg)
@@ -67,19 +68,24 @@ TEST_CPPFLAGS := -Itests/support -Iexamples/common -I/usr/include/eigen3
 TEST_LIBS := -lcmocka -lm
 
 # Module fragments (ports, firmware, cross checks, benchmarks) add their own
-# rules and may append to TEST_BIN, TEST_SH and CHECK_EXTRA (targets that
-# `make check` runs after the host suites).
-CHECK_EXTRA :=
+# rules and may append to TEST_BIN and TEST_SH; mk/check.mk lists the stages
+# of `make check`.
 # What the vvs tool links beyond libhost and libvvs (mk/tool.mk fills them).
 CLI_EXTRA_LIBS :=
 CLI_EXTRA_LDLIBS :=
-# Debian packages the test suite needs (installed by deps-test when missing);
-# fragments append theirs.
-TEST_PKGS := libcmocka-dev libeigen3-dev python3-opencv clang g++
+# Debian packages of the host test suite (clang's runtime is for the
+# sanitizers and -fsanitize=fuzzer; python3-opencv for the CLI's cross-checks).
+VVS_PKGS_test := libcmocka-dev libeigen3-dev python3-opencv python3 clang libclang-rt-14-dev g++
+$(eval $(call vvs_deps,test))
 .DEFAULT_GOAL := all
--include $(sort $(wildcard mk/*.mk))
+# The fragments, in this order: features first (the optional libraries for the
+# target), config (the build directory's stamp) after every flag is known,
+# check (the stage list) last.
+include mk/features.mk mk/ports.mk mk/tool.mk mk/fuzz.mk mk/detect.mk mk/lint.mk \
+        mk/cross.mk mk/firmware.mk mk/footprint.mk mk/insncount.mk mk/bench.mk \
+        mk/config.mk mk/check.mk
 
-.PHONY: all lib test check demo examples clean help deps deps-test install sizes stack lint
+.PHONY: all lib test demo examples clean help install sizes stack lint
 all: lib $(CLI)
 lib: $(LIB)
 examples: $(CLI)
@@ -130,27 +136,6 @@ test: $(TEST_BIN) $(CLI)
 demo: $(CLI)
 	$(CLI) demo
 
-deps-test:
-	@missing=""; for p in $(TEST_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
-	fi
-
-# The whole suite: both precisions, gcc and clang, sanitizers.
-check: deps-test
-	$(MAKE) test VVS_REAL=double
-	$(MAKE) test VVS_REAL=float
-	$(MAKE) test VVS_REAL=double CC=clang CXX=clang++
-	$(MAKE) test VVS_REAL=float CC=clang CXX=clang++
-	$(MAKE) test VVS_REAL=double SAN=1
-	$(MAKE) test VVS_REAL=float SAN=1 CC=clang CXX=clang++
-	$(MAKE) demo
-	$(if $(strip $(CHECK_EXTRA)),$(MAKE) $(CHECK_EXTRA))
-	sh tests/check_noheap.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
-	@echo "check: all passed"
 
 install: lib
 	install -d $(DESTDIR)$(PREFIX)/include/vvs $(DESTDIR)$(PREFIX)/lib
@@ -164,7 +149,9 @@ clean:
 
 help:
 	@echo "make demo      build with only a C compiler and run the synthetic calibration + pose demo"
-	@echo "make check     install test packages if missing, run the whole suite (both precisions, gcc+clang, ASan/UBSan)"
+	@echo "make check     install the packages the suite needs when missing, run every stage (mk/check.mk), one line each"
+	@echo "make deps      install every Debian package any target uses (make deps-list: which)"
+	@echo "make features  the optional libraries found for the target (JPEG, PNG, libcamera)"
 	@echo "make test      build and run the unit tests for one configuration (VVS_REAL=, CC=, SAN=)"
 	@echo "make lib       build $(LIB)"
 	@echo "make all       library and the vvs tool"

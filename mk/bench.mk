@@ -23,7 +23,7 @@ BENCH_OBJ := $(patsubst tests/bench/%.cpp,$(BENCH_DIR)/obj/%.o,$(BENCH_SRC))
 BENCH_BIN := $(BENCH_DIR)/vvsbench
 # preloaded into the callgrind run only: see tests/bench/hwy_shim.c
 BENCH_SHIM := $(BENCH_DIR)/libhwyshim.so
-BENCH_PKGS := libopencv-dev libvisp-dev valgrind pkg-config
+VVS_PKGS_bench := libopencv-dev libvisp-dev valgrind pkg-config g++
 # peers' headers as system headers (their warnings are not ours); evaluated
 # only when a bench rule runs, after deps-bench has installed them
 BENCH_PEER_CFLAGS = $(patsubst -I%,-isystem %,$(filter -I%,$(shell pkg-config --cflags visp opencv4 2>/dev/null)))
@@ -36,21 +36,13 @@ BENCH_FILTER ?=
 BENCH_MACHINE ?=
 BENCH_SEL = $(if $(BENCH_FILTER),--filter "$(BENCH_FILTER)")
 
-.PHONY: bench bench-smoke bench-build bench-publish bench-profile deps-bench
+.PHONY: bench bench-smoke bench-build bench-publish bench-profile
 
 # First rule of the fragment (bench.mk sorts first), so the default goal
 # stays `all`.
 all:
 
-deps-bench:
-	@missing=""; for p in $(BENCH_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	    -o DPkg::Lock::Timeout=600 $$missing >/dev/null; \
-	fi
+$(eval $(call vvs_deps,bench))
 
 # the core and the host helpers (synth.c) in the bench's own build dir, by a
 # sub-make whose BUILDDIR is that dir (there the top Makefile's rules apply)

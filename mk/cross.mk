@@ -15,9 +15,10 @@
 # The tests' own per-precision bounds apply unchanged: the cross results
 # must agree with the host within them.  Shell tests of the tool (TEST_SH)
 # are off under EXEC; the C++ tests (Eigen reference) are built only when
-# the target's g++ is installed (CROSS_CXX=1 installs it).  The ports are
-# built without libturbojpeg / libcamera (the host's pkg-config says nothing
-# about the target).
+# the target's g++ is installed (CROSS_CXX=1 installs it).  The optional
+# libraries are those found for the target (mk/features.mk), except that the
+# unit tests' ports are built without libturbojpeg / libcamera: the
+# cross-built tool's JPEG and PNG are checked by check-tool-aarch64.
 #
 # FMA: the top Makefile compiles with -ffp-contract=off, so the cross builds
 # round exactly like the host's SSE2 code; only libm (glibc's per-arch
@@ -29,13 +30,18 @@
 # pixel coordinate (ulp(640) = 6.1e-5), met only because both paths round
 # alike without FMA.
 
-# TARGET_PKGS: Debian packages of the target checks; mk/firmware.mk adds
-# its own, so one deps-targets run installs everything at once.
-TARGET_PKGS += gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user \
-               libcmocka-dev:arm64 libcmocka-dev:armhf
+# Debian packages of the target checks (mk/firmware.mk adds its own to the
+# group, so one deps-targets run installs everything at once).  The cross
+# gcc only recommends its libc headers; the :arm64 / :armhf packages are the
+# target's CMocka and, for the cross-built tool (check-tool-aarch64), its
+# JPEG and PNG libraries on Debian's multiarch paths.
+VVS_PKGS_targets += gcc-aarch64-linux-gnu libc6-dev-arm64-cross \
+                    gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user \
+                    libcmocka-dev:arm64 libcmocka-dev:armhf \
+                    libturbojpeg0-dev:arm64 libpng-dev:arm64 pkg-config
 CROSS_CXX ?= 0
 ifeq ($(CROSS_CXX),1)
-TARGET_PKGS += g++-aarch64-linux-gnu g++-arm-linux-gnueabihf
+VVS_PKGS_targets += g++-aarch64-linux-gnu g++-arm-linux-gnueabihf
 endif
 # seconds one test executable may run under qemu-user
 CROSS_TIMEOUT ?= 900
@@ -55,27 +61,9 @@ CFLAGS += -ffp-contract=fast
 CXXFLAGS += -ffp-contract=fast
 endif
 
-.PHONY: deps-targets check-cross check-aarch64 check-armhf check-aarch64-fma
+.PHONY: check-cross check-aarch64 check-armhf check-aarch64-fma
 
-# Debian packages for the target checks (installed when missing; root on
-# Debian).  The :arm64 / :armhf CMocka packages need the foreign
-# architectures enabled first.
-# $(call deps_install,packages): installs the missing ones
-define deps_install
-	@missing=""; for p in $(sort $(1)); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  for a in arm64 armhf; do \
-	    dpkg --print-foreign-architectures | grep -qx $$a || dpkg --add-architecture $$a || exit 1; \
-	  done; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	    -o DPkg::Lock::Timeout=600 --no-install-recommends $$missing >/dev/null; \
-	fi
-endef
-deps-targets:
-	$(call deps_install,$(TARGET_PKGS))
+$(eval $(call vvs_deps,targets))
 
 # $(call cross_test,prefix,qemu,sysroot,real,builddir[,extra make args])
 cross_test = $(MAKE) --no-print-directory test \
@@ -99,4 +87,13 @@ check-aarch64-fma: deps-targets
 	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,double,build/aarch64-double-fma,VVS_FMA=1)
 	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,float,build/aarch64-float-fma,VVS_FMA=1)
 
-CHECK_EXTRA += check-aarch64 check-armhf
+# The tool for a Raspberry Pi class board: cross-built with the JPEG and PNG
+# libraries of the target (libturbojpeg0-dev:arm64, libpng-dev:arm64, found
+# by mk/features.mk on Debian's multiarch path), run under qemu-user by
+# tests/cross/test_tool.sh against the host's tool on the same images.
+TOOL_CROSS_DIR := build/aarch64-tool
+.PHONY: check-tool-aarch64
+check-tool-aarch64: deps-targets all
+	+$(MAKE) --no-print-directory CROSS_COMPILE=aarch64-linux-gnu- BUILDDIR=$(TOOL_CROSS_DIR) all
+	HOST_CLI=$(CLI) CROSS_CLI=$(TOOL_CROSS_DIR)/vvs CROSS_RUN="qemu-aarch64 -L /usr/aarch64-linux-gnu" \
+	  VVS_BUILDDIR=$(TOOL_CROSS_DIR) sh tests/cross/test_tool.sh

@@ -33,7 +33,6 @@ fuzz-detect-corpus: $(DETECT_FUZZ_REPLAY)
 fuzz-detect:
 	$(MAKE) --no-print-directory fuzz FUZZ_RUN="$(addprefix detect_,$(DETECT_FUZZ))" FUZZ_TIME=$(FUZZ_DETECT_TIME)
 
-CHECK_EXTRA += fuzz-detect-replay
 
 # ---- bench: vvs_detect_chessboard vs OpenCV on the same rendered frames ----
 #   make bench-detect   wall time and accuracy over 168 frames, then the
@@ -42,21 +41,13 @@ CHECK_EXTRA += fuzz-detect-replay
 # Host tool only (OpenCV, valgrind); the library never depends on them.
 BENCH_DETECT_DIR := build/bench-detect
 BENCH_DETECT_BIN := $(BENCH_DETECT_DIR)/bench_detect
-BENCH_DETECT_PKGS := libopencv-dev valgrind pkg-config
+VVS_PKGS_bench-detect := libopencv-dev valgrind pkg-config g++
 # callgrind runs: every BENCH_DETECT_CG_STRIDE-th frame of the sweep (all
 # tilts and rotations), BENCH_DETECT_CG_FRAMES of them
 BENCH_DETECT_CG_FRAMES ?= 12
 BENCH_DETECT_CG_STRIDE ?= 14
-.PHONY: bench-detect deps-bench-detect
-deps-bench-detect:
-	@missing=""; for p in $(BENCH_DETECT_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	    -o DPkg::Lock::Timeout=600 $$missing >/dev/null; \
-	fi
+.PHONY: bench-detect
+$(eval $(call vvs_deps,bench-detect))
 $(BENCH_DETECT_BIN): tests/bench/detect/bench_detect.cpp $(wildcard src/*.c include/vvs/*.h) | deps-bench-detect
 	$(MAKE) --no-print-directory BUILDDIR=$(BENCH_DETECT_DIR)/lib VVS_REAL=double lib
 	$(CXX) -O2 -g -std=c++17 -Wall -Wextra -ffp-contract=off -Iinclude \

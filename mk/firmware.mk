@@ -15,7 +15,7 @@
 FW_TARGETS ?= m4f-float m7-double m0p-float m7-float
 FW_BUILD := $(abspath build/fw)
 FW_HOSTCC ?= gcc
-TARGET_PKGS += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+VVS_PKGS_targets += gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 fw_make = $(MAKE) --no-print-directory -C examples/firmware VVS_DIR=$(abspath .) \
   CC=arm-none-eabi-gcc HOSTCC=$(FW_HOSTCC) GENDIR=$(FW_BUILD)/gen
@@ -56,4 +56,3 @@ check-noheap-fw: firmware
 check-firmware: check-firmware-host $(addprefix check-firmware-,$(FW_TARGETS)) check-noheap-fw
 	@echo "check-firmware: $(FW_TARGETS) passed under qemu-system-arm"
 
-CHECK_EXTRA += check-firmware

@@ -16,6 +16,7 @@
 FP_TARGETS ?= m4f-float m7-double m0p-float aarch64-double
 FP_BUILD := build/fp
 FP_PY := /usr/bin/python3 -B
+VVS_PKGS_targets += python3
 FP_OPT := -Os -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno -fstack-usage -fcallgraph-info=su
 
 FP_CC_m4f := arm-none-eabi-

@@ -81,6 +81,3 @@ fuzz-short:
 
 -include $(FUZZ_OBJ:.o=.d)
 
-CHECK_EXTRA += fuzz-replay fuzz-short
-# -fsanitize=fuzzer needs clang's runtime (not pulled in by clang on Debian 12)
-TEST_PKGS += libclang-rt-14-dev

@@ -24,10 +24,9 @@ INSN_QEMU_SYS := -nographic -monitor none -serial none -semihosting-config enabl
 INSN_CC_aarch64 := aarch64-linux-gnu-gcc
 INSN_CC_host := gcc
 INSN_APP := bench.c fw_problem.c fw_fmt.c host.c
-INSN_PKGS := valgrind
-.PHONY: deps-insn
+VVS_PKGS_insn := valgrind python3
+$(eval $(call vvs_deps,insn))
 deps-insn: deps-targets
-	$(call deps_install,$(INSN_PKGS))
 
 $(INSN_PLUGIN): $(INSN_PLUGIN_SRC)
 	@mkdir -p $(dir $@)

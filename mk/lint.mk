@@ -31,7 +31,7 @@ LINT_MISRA_REALS ?= double
 LINT_CPPCHECK ?= cppcheck
 LINT_TIDY ?= clang-tidy
 LINT_GCC ?= gcc
-LINT_PKGS := cppcheck clang-tidy python3
+VVS_PKGS_lint := cppcheck clang-tidy python3 gcc
 LINT_SRC := $(patsubst ./%,%,$(VVS_CORE_SRC))
 LINT_HDR := $(sort $(wildcard include/*.h include/vvs/*.h src/*.h))
 LINT_SUPP := tests/lint/cppcheck.supp
@@ -65,17 +65,9 @@ LINT_CPPCHECK_FLAGS := --std=c99 --language=c -Iinclude -D__STDC_VERSION__=19990
 LINT_GATE_FLAGS := --enable=warning,style,performance,portability --error-exitcode=1
 LINT_TIDY_FLAGS := --quiet --config-file=.clang-tidy --warnings-as-errors='*'
 
-.PHONY: lint lint-cppcheck lint-tidy lint-analyzer lint-misra deps-lint
+.PHONY: lint lint-cppcheck lint-tidy lint-analyzer lint-misra
 
-deps-lint:
-	@missing=""; for p in $(LINT_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	    -o DPkg::Lock::Timeout=600 $$missing >/dev/null; \
-	fi
+$(eval $(call vvs_deps,lint))
 
 # $(call lint_real,real): the stamps of one precision
 define lint_real
@@ -149,5 +141,3 @@ lint: lint-cppcheck lint-tidy lint-analyzer lint-misra
 # Part of `make check`: a clean serial run took 102 s (CPU 94 s, about: clang-tidy
 # 42, MISRA 35, gcc -fanalyzer 18, cppcheck 10) on the shared 2-core
 # machine; the packages are installed with the test suite's.
-CHECK_EXTRA += lint
-deps-test: deps-lint

@@ -4,21 +4,14 @@
 #   $(BUILDDIR)/liblcport.a     libcamera port (C++17), only when
 #                               `pkg-config libcamera` works
 #
-# Knobs: VVS_WITH_TURBOJPEG=0|1 (default: 1 when pkg-config finds
-#        libturbojpeg) decodes MJPEG in the V4L2 port and the file port.
-#        VVS_WITH_LIBCAMERA=0|1 (default: 1 when pkg-config finds libcamera).
+# Knobs: VVS_WITH_TURBOJPEG=0|1 decodes MJPEG in the V4L2 port and the file
+#        port; VVS_WITH_LIBCAMERA=0|1 builds the libcamera port (both
+#        detected for the target by mk/features.mk).
 # A program using the ports links  libports.a [liblcport.a] libvvs.a
 # plus $(PORTS_LDLIBS).
 
 # First rule of the fragment, so the default goal stays `all`.
 all: ports
-
-ifndef VVS_WITH_TURBOJPEG
-VVS_WITH_TURBOJPEG := $(shell pkg-config --exists libturbojpeg 2>/dev/null && echo 1 || echo 0)
-endif
-ifndef VVS_WITH_LIBCAMERA
-VVS_WITH_LIBCAMERA := $(shell pkg-config --exists libcamera 2>/dev/null && echo 1 || echo 0)
-endif
 
 PORTS_SRC := $(sort $(wildcard ports/common/*.c ports/v4l2/*.c ports/fake/*.c ports/file/*.c))
 PORTS_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(PORTS_SRC))
@@ -27,7 +20,7 @@ PORTS_DEFS :=
 PORTS_LDLIBS :=
 ifeq ($(VVS_WITH_TURBOJPEG),1)
 PORTS_DEFS += -DVVS_WITH_TURBOJPEG
-PORTS_LDLIBS += $(shell pkg-config --libs libturbojpeg)
+PORTS_LDLIBS += $(shell $(PKG_CONFIG) --libs libturbojpeg)
 endif
 
 # Ports are POSIX host code; their own feature macros sit in each file.
@@ -42,8 +35,8 @@ LIBCAMERA_SRC := $(sort $(wildcard ports/libcamera/*.cpp))
 LIBCAMERA_OBJ := $(patsubst %.cpp,$(BUILDDIR)/%.o,$(LIBCAMERA_SRC))
 LIBCAMERALIB := $(BUILDDIR)/liblcport.a
 ifeq ($(VVS_WITH_LIBCAMERA),1)
-LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell pkg-config --cflags libcamera))
-LIBCAMERA_LIBS := $(shell pkg-config --libs libcamera) -lpthread
+LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags libcamera))
+LIBCAMERA_LIBS := $(shell $(PKG_CONFIG) --libs libcamera) -lpthread
 PORTS_ALL := $(PORTSLIB) $(LIBCAMERALIB)
 else
 PORTS_ALL := $(PORTSLIB)
@@ -55,7 +48,7 @@ $(LIBCAMERALIB): $(LIBCAMERA_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^
 
-.PHONY: ports ports-headers deps-ports
+.PHONY: ports ports-headers
 ports: $(PORTS_ALL)
 
 # Unit tests of the ports (tests/unit/test_<port>.c are already in TEST_BIN
@@ -81,19 +74,10 @@ ports-headers:
 	  $(CC) -std=c99 $(WARN) $(VVS_CFLAGS) -c $(BUILDDIR)/hdr_check.c -o $(BUILDDIR)/hdr_check.o || exit 1; \
 	  $(CXX) -x c++ -std=c++17 -Wall -Wextra -Wshadow -Werror $(VVS_CFLAGS) -c $(BUILDDIR)/hdr_check.c -o $(BUILDDIR)/hdr_check.o || exit 1; \
 	done; rm -f $(BUILDDIR)/hdr_check.c $(BUILDDIR)/hdr_check.o; echo "ports-headers: $(words $(PORTS_HEADERS)) headers compile alone (C99, C++17)"
-CHECK_EXTRA += ports-headers
 
-# Debian packages the ports and their tests need.  (TEST_PKGS is assigned
-# after the fragments are included, so it is extended through a target.)
-PORTS_PKGS := linux-libc-dev pkg-config libcamera-dev libturbojpeg0-dev
-deps-ports:
-	@missing=""; for p in $(PORTS_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
-	fi
-deps-test: deps-ports
+# Debian packages the ports and their tests need.
+VVS_PKGS_ports := linux-libc-dev pkg-config libcamera-dev libturbojpeg0-dev
+$(eval $(call vvs_deps,ports))
+
 
 -include $(PORTS_OBJ:.o=.d) $(LIBCAMERA_OBJ:.o=.d)

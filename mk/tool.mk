@@ -1,31 +1,23 @@
 # tool.mk - what the vvs tool links beyond libhost + libvvs: image
 # formats and the capture ports (issues 4 and 5).
 #
-# Knobs: VVS_WITH_PNG=0|1 (default: 1 when pkg-config finds libpng, 0 when
-#        cross compiling) lets examples/common/image_io.c read PNG.
-#        JPEG follows VVS_WITH_TURBOJPEG (mk/ports.mk).
+# Knobs: VVS_WITH_PNG=0|1 lets examples/common/image_io.c read and write
+#        PNG; JPEG follows VVS_WITH_TURBOJPEG (both detected for the target
+#        by mk/features.mk).
 # The top Makefile's $(CLI) rule links
 #   $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) ... $(LDLIBS) $(CLI_EXTRA_LDLIBS)
 # and this fragment fills the two variables.  (Included after ports.mk.)
 #   $(BUILDDIR)/vvs-libcamera.so   the libcamera port as a module (below)
 
-ifndef VVS_WITH_PNG
-ifneq ($(CROSS_COMPILE),)
-VVS_WITH_PNG := 0
-else
-VVS_WITH_PNG := $(shell pkg-config --exists libpng 2>/dev/null && echo 1 || echo 0)
-endif
-endif
-
 IMAGE_IO_DEFS :=
 IMAGE_IO_LDLIBS :=
 ifeq ($(VVS_WITH_TURBOJPEG),1)
 IMAGE_IO_DEFS += -DVVS_WITH_TURBOJPEG
-IMAGE_IO_LDLIBS += $(shell pkg-config --libs libturbojpeg)
+IMAGE_IO_LDLIBS += $(shell $(PKG_CONFIG) --libs libturbojpeg)
 endif
 ifeq ($(VVS_WITH_PNG),1)
-IMAGE_IO_DEFS += -DVVS_WITH_PNG $(patsubst -I%,-isystem %,$(shell pkg-config --cflags libpng))
-IMAGE_IO_LDLIBS += $(shell pkg-config --libs libpng)
+IMAGE_IO_DEFS += -DVVS_WITH_PNG $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags libpng))
+IMAGE_IO_LDLIBS += $(shell $(PKG_CONFIG) --libs libpng)
 endif
 $(BUILDDIR)/examples/common/image_io.o: CPPFLAGS += $(IMAGE_IO_DEFS)
 
@@ -72,13 +64,10 @@ endif
 $(BUILDDIR)/tests/test_image_io: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
 $(BUILDDIR)/tests/test_image_io: TEST_LIBS += $(IMAGE_IO_LDLIBS)
 
-# Debian packages for PNG input (TEST_PKGS is assigned after the fragments).
-deps-tool:
-	@dpkg-query -W -f='$${Status}' libpng-dev 2>/dev/null | grep -q 'ok installed' || { \
-	  echo "installing: libpng-dev"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libpng-dev >/dev/null; }
-deps-test: deps-tool
-.PHONY: deps-tool
+# Debian packages for PNG input and output.
+VVS_PKGS_tool := libpng-dev pkg-config
+$(eval $(call vvs_deps,tool))
+
 
 # The fuzz targets of the image decoders and the target specs (tests/fuzz/
 # fuzz_image.c, fuzz_targetspec.c) are listed in mk/fuzz.mk; the decoders'

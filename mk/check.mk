@@ -1,0 +1,62 @@
+# check.mk - `make check`: every stage of the suite, in order, in one list.
+#
+# tests/run_stages.sh runs check-stage-<name> for each name of CHECK_STAGES,
+# prints one line per stage (duration, tests passed) and a summary, and stops
+# at the first failure; each stage's output is also in build/check/<name>.log.
+# `make check CHECK_STAGES="host-gcc-double demo"` runs some;
+# `make check-stage-<name>` runs one alone.  Builds inside a stage use
+# CHECK_JOBS parallel jobs (default: the number of CPUs).
+#
+# What each stage needs is installed by the first (deps): the groups of
+# mk/deps.mk that the suite uses.  On a fresh Debian 12 machine (root, make,
+# a C compiler) the whole suite takes about 40 minutes on 2 cores.
+CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double host-clang-float \
+  san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
+  fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
+  tool-aarch64 firmware footprint
+CHECK_DEPS := test ports tool lint targets
+CHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 1)
+CHECK_LOGDIR := build/check
+check_make = $(MAKE) --no-print-directory -j$(CHECK_JOBS)
+
+.PHONY: check $(addprefix check-stage-,$(CHECK_STAGES))
+check:
+	@MAKE="$(MAKE)" sh tests/run_stages.sh $(CHECK_LOGDIR) $(CHECK_STAGES)
+
+check-stage-deps:
+	+@$(check_make) $(addprefix deps-,$(CHECK_DEPS))
+# $(1) stage suffix: the host configurations of `make test`
+check-stage-host-gcc-double check-stage-host-gcc-float: check-stage-host-gcc-%:
+	+$(check_make) test VVS_REAL=$*
+check-stage-host-clang-double check-stage-host-clang-float: check-stage-host-clang-%:
+	+$(check_make) test VVS_REAL=$* CC=clang CXX=clang++
+check-stage-san-gcc-double:
+	+$(check_make) test VVS_REAL=double SAN=1
+check-stage-san-clang-float:
+	+$(check_make) test VVS_REAL=float SAN=1 CC=clang CXX=clang++
+check-stage-demo:
+	+$(check_make) demo
+check-stage-build-stamp:
+	MAKE="$(MAKE)" sh tests/build/test_stamp.sh
+check-stage-noheap:
+	+$(check_make) lib VVS_REAL=double
+	+$(check_make) lib VVS_REAL=float
+	sh tests/check_noheap.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
+check-stage-ports-headers:
+	+$(check_make) ports-headers
+check-stage-fuzz-replay:
+	+$(check_make) fuzz-replay fuzz-detect-replay
+check-stage-fuzz-short:
+	+$(check_make) fuzz-short
+check-stage-lint:
+	+$(check_make) lint
+check-stage-cross-aarch64-double check-stage-cross-aarch64-float: check-stage-cross-aarch64-%:
+	+$(check_make) check-aarch64-$*
+check-stage-cross-armhf-double check-stage-cross-armhf-float: check-stage-cross-armhf-%:
+	+$(check_make) check-armhf-$*
+check-stage-tool-aarch64:
+	+$(check_make) check-tool-aarch64
+check-stage-firmware:
+	+$(check_make) check-firmware
+check-stage-footprint:
+	+$(check_make) check-footprint
