@@ -37,7 +37,7 @@ check-stage-san-clang-float:
 check-stage-demo:
 	+$(check_make) demo
 check-stage-build-stamp:
-	MAKE="$(MAKE)" sh tests/build/test_stamp.sh
+	MAKE="$(MAKE)" sh tests/make/test_stamp.sh
 check-stage-noheap:
 	+$(check_make) lib VVS_REAL=double
 	+$(check_make) lib VVS_REAL=float

@@ -8,7 +8,7 @@
 # stamp.  So `make demo; make check`, or installing libturbojpeg0-dev between
 # two builds, rebuilds what the change touches, and an unchanged
 # configuration rebuilds nothing.  Included last: it sees every fragment's
-# flags.  tests/build/test_stamp.sh checks both halves.
+# flags.  tests/make/test_stamp.sh checks both halves.
 
 VVS_STAMP := $(BUILDDIR)/config.stamp
 VVS_CONFIG = cc=$(CC) $(shell $(CC) -dumpversion 2>/dev/null) $(VVS_MULTIARCH) | \
