@@ -24,7 +24,7 @@ check:
 	@MAKE="$(MAKE)" sh tests/run_stages.sh $(CHECK_LOGDIR) $(CHECK_STAGES)
 
 check-stage-deps:
-	+@$(check_make) $(addprefix deps-,$(CHECK_DEPS))
+	$(call vvs_deps_install,$(foreach g,$(CHECK_DEPS),$(VVS_PKGS_$(g))))
 # $(1) stage suffix: the host configurations of `make test`
 check-stage-host-gcc-double check-stage-host-gcc-float: check-stage-host-gcc-%:
 	+$(check_make) test VVS_REAL=$*

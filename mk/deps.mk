@@ -10,8 +10,9 @@
 # Installs use --no-install-recommends, so a group lists everything it uses,
 # including what a package only recommends (gcc-aarch64-linux-gnu without
 # libc6-dev-arm64-cross cannot compile a C file).  Packages of a foreign
-# architecture (`libcmocka-dev:arm64`) enable it first.  `make deps` installs
-# every group; `make deps-list` prints them.
+# architecture (`libcmocka-dev:arm64`) enable it first.  Two installs never
+# run at once (a lock file), so `make -j` is safe.  `make deps` installs every
+# group in one apt run; `make deps-list` prints them.
 VVS_DEPS_GROUPS :=
 
 # $(call vvs_deps_install,packages): the recipe line that installs the missing ones
@@ -27,8 +28,9 @@ define vvs_deps_install
 	for a in $$(printf '%s\n' $$missing | sed -n 's/.*:\([a-z0-9]*\)$$/\1/p' | sort -u); do \
 	  dpkg --print-foreign-architectures | grep -qx $$a || dpkg --add-architecture $$a || exit 1; \
 	done; \
-	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	  -o DPkg::Lock::Timeout=600 --no-install-recommends $$missing >/dev/null
+	flock -w 1200 /tmp/vvs-deps.lock sh -c 'apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq -o DPkg::Lock::Timeout=600 \
+	  --no-install-recommends "$$@" >/dev/null' sh $$missing
 endef
 
 # $(call vvs_deps,group): the rule deps-<group> for $(VVS_PKGS_<group>)
