@@ -81,6 +81,17 @@ ELF := $(BUILDDIR)/vvs_fw.elf
 DATA_C := $(GENDIR)/fw_data.c
 EXPECT_C := $(GENDIR)/fw_expect_$(VVS_REAL).c
 
+# The objects follow the configuration: the compiler, its version and the
+# flags go to $(BUILDDIR)/config.stamp (rewritten only when they change),
+# which every object depends on, so FW_OPT=-Os or FW_FP_CONTRACT=fast in an
+# existing build directory rebuilds it.
+FW_STAMP := $(BUILDDIR)/config.stamp
+FW_CONFIG := $(CC) $(shell $(CC) -dumpversion 2>/dev/null) | $(FW_CFLAGS) | $(FW_LDFLAGS) | $(FW_LIBS)
+ifneq ($(file < $(FW_STAMP)),$(FW_CONFIG))
+$(shell mkdir -p $(BUILDDIR))
+$(file > $(FW_STAMP),$(FW_CONFIG))
+endif
+
 .PHONY: all gen run host bench clean
 .SECONDARY:
 all: $(ELF)
@@ -121,6 +132,7 @@ $(BUILDDIR)/bench%.o: bench.c
 $(BUILDDIR)/bench%.elf: $(BUILDDIR)/bench%.o $(BENCH_OBJ) $(LIB) mps2.ld
 	$(CC) $(subst vvs_fw.map,bench$*.map,$(FW_LDFLAGS)) $< $(BENCH_OBJ) $(LIB) $(FW_LIBS) -o $@
 bench: $(BENCH_ELF)
+$(CORE_OBJ) $(APP_OBJ) $(BENCH_ELF:.elf=.o) $(ELF) $(BENCH_ELF): $(FW_STAMP)
 
 # Host programs: the data generator (double) and the expected results
 # (this build's precision), from the core sources directly.  FW_NO_GEN=1
