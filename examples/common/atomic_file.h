@@ -1,9 +1,24 @@
-/* atomic_file.h - write a file so that it appears whole or not at all.
+/* atomic_file.h - write an output file so that it appears whole or not at all.
  *
- * The data go to a temporary file next to the target (same directory, so the
- * final rename(2) is atomic on POSIX file systems); commit flushes, syncs and
- * renames it over the target; abort removes it.  A failed run therefore never
- * leaves a partial or empty output file, and never clobbers an existing one.
+ * What happens depends on what stat(2) finds at the path when it is opened:
+ *  - a regular file or nothing: the data go to a temporary file in the same
+ *    directory (so the final rename(2) is atomic on POSIX file systems);
+ *    commit flushes, syncs and renames it over the target, keeping an old
+ *    file's permission bits (a new file gets 0666 less the umask); abort
+ *    removes it.  A failed run never leaves a partial or empty file and
+ *    never clobbers an existing one.
+ *  - a symbolic link to a regular file, or a dangling one: the chain is
+ *    followed (at most ATOMIC_MAX_LINKS hops) and its final target is
+ *    replaced or created as above, so the link stays a link.  (/dev/stdout
+ *    redirected to a file thus replaces that file; "-" writes into it.)
+ *  - a character or block device or a FIFO, directly or through links
+ *    (/dev/tty, /dev/stdout on a pipe): opened for writing by the path as
+ *    given and written through, never renamed over or removed (opening a
+ *    FIFO waits for a reader, as `cat > fifo` does); whatever was written
+ *    before an abort has been delivered.
+ *  - "-": standard output, written through; commit flushes it and leaves it
+ *    open.  (A file named "-" is "./-".)
+ *  - a directory or a socket: an error at open, nothing is created.
  */
 #ifndef VVS_ATOMIC_FILE_H
 #define VVS_ATOMIC_FILE_H
@@ -17,21 +32,31 @@ extern "C" {
 #endif
 
 #define ATOMIC_PATH_MAX 4096
+#define ATOMIC_MAX_LINKS 40 /* symbolic links followed, as Linux's MAXSYMLINKS */
+
+typedef enum atomic_kind {
+    ATOMIC_REPLACE, /* temporary file renamed over the target */
+    ATOMIC_THROUGH, /* device or FIFO, written in place */
+    ATOMIC_STDOUT   /* "-" */
+} atomic_kind;
 
 typedef struct atomic_file {
     FILE *f;                        /* write here between open and commit */
-    char path[ATOMIC_PATH_MAX];     /* target */
-    char tmp[ATOMIC_PATH_MAX + 32]; /* temporary next to it */
+    atomic_kind kind;
+    char path[ATOMIC_PATH_MAX];     /* as given (for messages) */
+    char target[ATOMIC_PATH_MAX];   /* where the data go: path with links followed */
+    char tmp[ATOMIC_PATH_MAX + 32]; /* temporary next to target; "" if none */
 } atomic_file;
 
-/* Create the temporary file for path.  VVS_ERR_IO (d says why) on failure. */
+/* Get ready to write path (see above).  VVS_ERR_INVALID for an empty or too
+ * long path, VVS_ERR_IO (d says why) when it cannot be written. */
 vvs_err atomic_open(atomic_file *af, const char *path, diag *d);
 
-/* Flush, sync and rename over the target.  On failure the temporary file is
- * removed and the target is left as it was. */
+/* Flush, sync and (for ATOMIC_REPLACE) rename over the target.  On failure a
+ * temporary file is removed and a replaced target is left as it was. */
 vvs_err atomic_commit(atomic_file *af, diag *d);
 
-/* Discard: close and remove the temporary file (safe after a failed open). */
+/* Discard: close, and remove a temporary file (safe after a failed open). */
 void atomic_abort(atomic_file *af);
 
 #ifdef __cplusplus

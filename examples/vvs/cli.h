@@ -44,6 +44,11 @@ void cli_error(const char *cmd, const char *fmt, ...);
 /* Print a reader's diagnostic as "vvs CMD: path:line: message". */
 void cli_diag(const char *cmd, const char *path, const diag *d);
 
+/* Where a command's report (or JSON) goes: standard error when one of its
+ * output files (either may be NULL) is "-", i.e. standard output carries
+ * that file; else standard output.  NULL, after a message, when both are. */
+FILE *cli_report_stream(const char *cmd, const char *out1, const char *out2);
+
 /* If argv[*i] is the option `name` ("--x VALUE" or "--x=VALUE"), set *val,
  * advance *i past it and return 1; a missing value prints an error and
  * returns -1.  0 when argv[*i] is another argument. */

@@ -31,6 +31,14 @@ void cli_diag(const char *cmd, const char *path, const diag *d)
         fprintf(stderr, "vvs %s: %s: %s\n", cmd, path, d->msg);
 }
 
+FILE *cli_report_stream(const char *cmd, const char *out1, const char *out2)
+{
+    int n = (out1 && strcmp(out1, "-") == 0) + (out2 && strcmp(out2, "-") == 0);
+    if (n > 1)
+        cli_error(cmd, "only one output can be '-' (standard output)");
+    return n > 1 ? NULL : n ? stderr : stdout;
+}
+
 int cli_opt(int argc, char **argv, int *i, const char *cmd, const char *name, const char **val)
 {
     const char *a = argv[*i];

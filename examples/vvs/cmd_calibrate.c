@@ -62,6 +62,8 @@ static const char usage_head[] =
     "  --drop-outliers      solve again without the views flagged as outliers (RMS\n"
     "                       above 3 x the median view RMS and above 0.2 px)\n"
     "  -o, --output FILE    write the camera (OpenCV YAML) there, only on success\n"
+    "                       ('-': standard output, the report then goes to\n"
+    "                       standard error)\n"
     "  --json               print one JSON object instead of the report\n"
     "\n"
     "Collecting views from a stream:\n"
@@ -172,6 +174,7 @@ int cmd_calibrate(int argc, char **argv)
     vvs_real *work = NULL;
     size_t work_len;
     vvs_report rep;
+    FILE *report_to;
     vvs_err rc;
     cli_result res;
     vvs_target target;
@@ -253,6 +256,7 @@ int cmd_calibrate(int argc, char **argv)
         cli_error(cmd, "-o needs a file name");
         goto out;
     }
+    report_to = cli_report_stream(cmd, output, NULL);
     if (cli_parse_model(cmd, model_spec, &model, &fix) != 0)
         goto out;
     if (fix_names && cli_parse_fix(cmd, fix_names, model, &fix) != 0)
@@ -538,13 +542,13 @@ int cmd_calibrate(int argc, char **argv)
     if (rc != VVS_OK)
         cli_error(cmd, "%s", errbuf);
     if (json) {
-        if (cli_print_json(stdout, &res) != 0) {
+        if (cli_print_json(report_to, &res) != 0) {
             cli_error(cmd, "writing the JSON output failed");
             rc_exit = CLI_USAGE;
             goto out;
         }
     } else {
-        cli_print_human(stdout, &res);
+        cli_print_human(report_to, &res);
     }
     rc_exit = rc == VVS_OK ? CLI_OK : CLI_SOLVE_FAILED;
 out:

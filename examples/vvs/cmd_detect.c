@@ -88,6 +88,7 @@ int cmd_detect(int argc, char **argv)
         cli_error(cmd, "-o needs a file name");
         goto out;
     }
+    rep = cli_report_stream(cmd, output, NULL);
     if (glob_s && src_glob(cmd, glob_s, &images, &nimages) != 0)
         goto out;
     if (nimages == 0) {
@@ -107,17 +108,11 @@ int cmd_detect(int argc, char **argv)
     targetspec_format(&t, spec, sizeof spec);
     if (output && found > 0) {
         diag d;
-        if (strcmp(output, "-") == 0) {
-            if (pts_write(stdout, ps) != VVS_OK || fflush(stdout) != 0) {
-                cli_error(cmd, "writing the points to standard output failed");
-                goto out;
-            }
-        } else if (pts_write_file(output, ps, &d) != VVS_OK) {
+        if (pts_write_file(output, ps, &d) != VVS_OK) {
             cli_diag(cmd, output, &d);
             goto out;
         }
     }
-    rep = output && strcmp(output, "-") == 0 ? stderr : stdout;
     if (json) {
         json_writer w;
         json_init(&w, rep, 1);

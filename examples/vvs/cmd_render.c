@@ -41,8 +41,11 @@ static const char usage[] =
     "  --supersample N      samples per pixel side on edge pixels (default 8)\n"
     "  -o, --output FILE    the frame: binary PGM, or PNG / JPEG (quality 95) when the\n"
     "                       name ends in .png / .jpg and the build has the library\n"
+    "                       ('-': PGM on standard output)\n"
     "  --truth FILE         the truth (.pts: one view named after the frame, with the\n"
-    "                       true pose as its guess line)\n"
+    "                       true pose as its guess line; '-': standard output)\n"
+    "\n"
+    "The report goes to standard output, or to standard error when a file does.\n"
     "\n"
     "A circle's truth is the projection of the disc's centre, which under\n"
     "perspective is not the centre of the disc's image.\n"
@@ -75,6 +78,7 @@ int cmd_render(int argc, char **argv)
     int i, rc_exit = CLI_USAGE;
     vvs_err e;
     diag d;
+    FILE *rep;
     char spec[TARGETSPEC_MAX_LEN], comment[256];
 
     for (i = 1; i < argc; i++) {
@@ -118,6 +122,8 @@ int cmd_render(int argc, char **argv)
         cli_error(cmd, "-o FRAME.pgm is required");
         return CLI_USAGE;
     }
+    if (!(rep = cli_report_stream(cmd, output, truth)))
+        return CLI_USAGE;
     if (!pose_s == !look_s) {
         cli_error(cmd, "give exactly one of --pose tx,ty,tz,rx,ry,rz and --look DIST,TILT,AZ[,ROLL]");
         return CLI_USAGE;
@@ -284,10 +290,10 @@ int cmd_render(int argc, char **argv)
         }
         free(store);
     }
-    printf("render: %s %dx%d, %s, %d of %d points inside the frame\n", output, (int)w, (int)h, spec,
-           (int)inside, (int)npts);
+    fprintf(rep, "render: %s %dx%d, %s, %d of %d points inside the frame\n", output, (int)w,
+            (int)h, spec, (int)inside, (int)npts);
     if (truth)
-        printf("truth: %s\n", truth);
+        fprintf(rep, "truth: %s\n", truth);
     rc_exit = CLI_OK;
 out:
     free(pix);

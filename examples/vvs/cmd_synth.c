@@ -1,8 +1,8 @@
 /* cmd_synth.c - `vvs synth`: write synthetic .pts data with known truth.
  *
  * A test-data generator (used by tests/cli/test_cli.sh), not listed in
- * `vvs --help`.  The truth goes to stdout as JSON with --json and to a
- * camera file with --truth.
+ * `vvs --help`.  The truth goes to stdout as JSON with --json (stderr when
+ * a file goes to stdout) and to a camera file with --truth.
  */
 #include "cli.h"
 
@@ -17,7 +17,7 @@ static const char usage[] =
     "\n"
     "Write synthetic correspondences with known truth (test data).\n"
     "\n"
-    "  -o, --output FILE    the .pts file to write\n"
+    "  -o, --output FILE    the .pts file to write ('-': standard output)\n"
     "  --model SPEC         truth camera model (as for calibrate; default " CLI_DEFAULT_MODEL ")\n"
     "  --target T           board (9x6 corners, 25 mm; default) or rig (the paper's 3 planes)\n"
     "  --views N            number of views (default 12)\n"
@@ -25,8 +25,10 @@ static const char usage[] =
     "  --seed S             random seed (default 2001)\n"
     "  --image WxH          image size (default 640x480)\n"
     "  --guess              add a guess line per view (truth perturbed by 5 mm, 0.02 rad)\n"
-    "  --truth FILE         write the truth camera there (OpenCV YAML)\n"
-    "  --json               print the truth (model, intrinsics, distortion, views' poses)\n";
+    "  --truth FILE         write the truth camera there (OpenCV YAML; '-': standard\n"
+    "                       output)\n"
+    "  --json               print the truth (model, intrinsics, distortion, views' poses;\n"
+    "                       on standard error when -o or --truth is '-')\n";
 
 int cmd_synth(int argc, char **argv)
 {
@@ -42,6 +44,7 @@ int cmd_synth(int argc, char **argv)
     synth_rng grng;
     vvs_err rc;
     diag d;
+    FILE *rep;
 
     for (i = 1; i < argc; i++) {
         const char *v;
@@ -82,6 +85,8 @@ int cmd_synth(int argc, char **argv)
         cli_error(cmd, "-o FILE is required");
         return CLI_USAGE;
     }
+    if (!(rep = cli_report_stream(cmd, output, truth)))
+        return CLI_USAGE;
     memset(&o, 0, sizeof o);
     o.nviews = 12;
     o.noise_px = 0.2;
@@ -172,7 +177,7 @@ int cmd_synth(int argc, char **argv)
     if (json) {
         json_writer w;
         int32_t np = vvs_model_nparams(cam.model);
-        json_init(&w, stdout, 1);
+        json_init(&w, rep, 1);
         json_obj_begin(&w);
         json_key(&w, "model");
         json_str(&w, vvs_model_name(cam.model));

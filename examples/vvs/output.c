@@ -99,7 +99,7 @@ void cli_print_human(FILE *f, const cli_result *r)
                 (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", CLI_OUTLIER_RATIO,
                 CLI_OUTLIER_MIN_PX,
                 r->n_dropped > 0 ? ": left out of the final solve" : "; --drop-outliers leaves them out");
-    if (r->output)
+    if (r->output && strcmp(r->output, "-") != 0)
         fprintf(f, "\nwrote %s\n", r->output);
 }
 
