@@ -14,7 +14,7 @@ CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double host-clang
   san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
   fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
   tool-aarch64 firmware footprint
-CHECK_DEPS := test ports tool lint targets
+CHECK_DEPS := test ports tool fuzz lint targets
 CHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 CHECK_LOGDIR := build/check
 check_make = $(MAKE) --no-print-directory -j$(CHECK_JOBS)

@@ -5,8 +5,9 @@
 #   VVS_PKGS_lint := cppcheck clang-tidy python3
 #   $(eval $(call vvs_deps,lint))          # defines `deps-lint`
 #
-# `deps-<group>` installs the group's missing packages (root on Debian; on
-# another system, or without root, it lists what is missing and fails).
+# `deps-<group>` installs the group's missing packages (root on Debian;
+# without root it lists what is missing and fails; on a system without dpkg
+# it only names them).
 # Installs use --no-install-recommends, so a group lists everything it uses,
 # including what a package only recommends (gcc-aarch64-linux-gnu without
 # libc6-dev-arm64-cross cannot compile a C file).  Packages of a foreign
@@ -17,7 +18,8 @@ VVS_DEPS_GROUPS :=
 
 # $(call vvs_deps_install,packages): the recipe line that installs the missing ones
 define vvs_deps_install
-	@missing=""; for p in $(sort $(1)); do \
+	@command -v dpkg-query >/dev/null || { echo "not Debian: make sure these are installed: $(sort $(1))"; exit 0; }; \
+	missing=""; for p in $(sort $(1)); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
 	done; \
 	[ -n "$$missing" ] || exit 0; \

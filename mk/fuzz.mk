@@ -46,7 +46,10 @@ FUZZ_OPTS := -max_len=4096 -timeout=10
 FUZZ_OPTS_detect_chessboard := -max_len=300000 -timeout=10
 FUZZ_OPTS_detect_circles := -max_len=300000 -timeout=10
 
-$(FUZZ_DIR)/obj/%.o: %.c
+# libFuzzer is clang's; the decoders' libraries as for the tool
+VVS_PKGS_fuzz := clang libclang-rt-14-dev libturbojpeg0-dev libpng-dev pkg-config
+$(eval $(call vvs_deps,fuzz))
+$(FUZZ_DIR)/obj/%.o: %.c | deps-fuzz
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 $(FUZZ_DIR)/libfuzzvvs.a: $(FUZZ_OBJ)
