@@ -79,9 +79,10 @@ VVS_PKGS_test := libcmocka-dev libeigen3-dev python3-opencv python3 clang libcla
 $(eval $(call vvs_deps,test))
 .DEFAULT_GOAL := all
 # The fragments, in this order: features first (the optional libraries for the
-# target), config (the build directory's stamp) after every flag is known,
-# check (the stage list) last.
-include mk/features.mk mk/ports.mk mk/tool.mk mk/fuzz.mk mk/detect.mk mk/lint.mk \
+# target); ports before tool (the tool links the ports); detect before fuzz
+# (fuzz.mk's rules list the detectors' fuzz targets); config (the build
+# directory's stamp) after every flag is known; check (the stage list) last.
+include mk/features.mk mk/ports.mk mk/tool.mk mk/detect.mk mk/fuzz.mk mk/lint.mk \
         mk/cross.mk mk/firmware.mk mk/footprint.mk mk/insncount.mk mk/bench.mk \
         mk/config.mk mk/check.mk
 
