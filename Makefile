@@ -37,7 +37,10 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 else
 SANFLAGS :=
 endif
-CPPFLAGS += $(VVS_CFLAGS) -MMD -MP
+# 64-bit file offsets and inode numbers in the host code on 32-bit Linux
+# (armhf): without them stat() and readdir() fail with EOVERFLOW on large
+# file systems.  The core does no I/O; this changes nothing there.
+CPPFLAGS += $(VVS_CFLAGS) -D_FILE_OFFSET_BITS=64 -MMD -MP
 CFLAGS ?= $(OPT)
 CFLAGS += -std=c99 $(WARN) $(SANFLAGS) -ffp-contract=off -fno-math-errno
 CXXFLAGS ?= $(OPT)
