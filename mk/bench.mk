@@ -38,9 +38,6 @@ BENCH_SEL = $(if $(BENCH_FILTER),--filter "$(BENCH_FILTER)")
 
 .PHONY: bench bench-smoke bench-build bench-publish bench-profile
 
-# First rule of the fragment (bench.mk sorts first), so the default goal
-# stays `all`.
-all:
 
 $(eval $(call vvs_deps,bench))
 

@@ -21,7 +21,7 @@ check_make = $(MAKE) --no-print-directory -j$(CHECK_JOBS)
 
 .PHONY: check $(addprefix check-stage-,$(CHECK_STAGES))
 check:
-	@MAKE="$(MAKE)" sh tests/run_stages.sh $(CHECK_LOGDIR) $(CHECK_STAGES)
+	@MAKE="$(MAKE)" exec sh tests/run_stages.sh $(CHECK_LOGDIR) $(CHECK_STAGES)
 
 check-stage-deps:
 	$(call vvs_deps_install,$(foreach g,$(CHECK_DEPS),$(VVS_PKGS_$(g))))

@@ -76,16 +76,16 @@ cross_test = $(MAKE) --no-print-directory test \
 
 CROSS_AARCH64_REALS ?= double float
 check-aarch64-%: deps-targets
-	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,$*,build/aarch64-$*)
+	+$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,$*,build/aarch64-$*)
 check-armhf-%: deps-targets
-	$(call cross_test,arm-linux-gnueabihf-,qemu-arm,/usr/arm-linux-gnueabihf,$*,build/armhf-$*)
+	+$(call cross_test,arm-linux-gnueabihf-,qemu-arm,/usr/arm-linux-gnueabihf,$*,build/armhf-$*)
 check-aarch64: $(addprefix check-aarch64-,$(CROSS_AARCH64_REALS))
 check-armhf: $(addprefix check-armhf-,$(CROSS_ARMHF_REALS))
 check-cross: check-aarch64 check-armhf
 
 check-aarch64-fma: deps-targets
-	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,double,build/aarch64-double-fma,VVS_FMA=1)
-	$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,float,build/aarch64-float-fma,VVS_FMA=1)
+	+$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,double,build/aarch64-double-fma,VVS_FMA=1)
+	+$(call cross_test,aarch64-linux-gnu-,qemu-aarch64,/usr/aarch64-linux-gnu,float,build/aarch64-float-fma,VVS_FMA=1)
 
 # The tool for a Raspberry Pi class board: cross-built with the JPEG and PNG
 # libraries of the target (libturbojpeg0-dev:arm64, libpng-dev:arm64, found
@@ -93,7 +93,9 @@ check-aarch64-fma: deps-targets
 # tests/cross/test_tool.sh against the host's tool on the same images.
 TOOL_CROSS_DIR := build/aarch64-tool
 .PHONY: check-tool-aarch64
-check-tool-aarch64: deps-targets all
-	+$(MAKE) --no-print-directory CROSS_COMPILE=aarch64-linux-gnu- BUILDDIR=$(TOOL_CROSS_DIR) all
+check-tool-aarch64: deps-targets deps-tool deps-ports all
+	+$(MAKE) --no-print-directory CROSS_COMPILE=aarch64-linux-gnu- CC=aarch64-linux-gnu-gcc \
+	  CXX=aarch64-linux-gnu-g++ AR=aarch64-linux-gnu-ar VVS_WITH_TURBOJPEG=1 VVS_WITH_PNG=1 \
+	  BUILDDIR=$(TOOL_CROSS_DIR) all
 	HOST_CLI=$(CLI) CROSS_CLI=$(TOOL_CROSS_DIR)/vvs CROSS_RUN="qemu-aarch64 -L /usr/aarch64-linux-gnu" \
 	  VVS_BUILDDIR=$(TOOL_CROSS_DIR) sh tests/cross/test_tool.sh

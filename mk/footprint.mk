@@ -91,9 +91,8 @@ sizes: deps-targets $(FP_SIZES)
 stack: deps-targets $(FP_SIZES)
 	@$(FP_PY) tests/footprint/stack.py $(foreach t,$(FP_TARGETS),$(t)=$(FP_BUILD)/$(t)/src)
 
-# The issue's budget for the pose solver alone on Cortex-M4F (float): flash
-# of the core and worst-case stack (core frames).  Not yet met, so not part
-# of `make check`; run it to see how far.
+# The budget for the pose solver alone on Cortex-M4F (float): flash of the
+# core and worst-case stack (core frames); a stage of `make check`.
 FP_BUDGET_TARGET ?= m4f-float
 FP_BUDGET_POSE_FLASH ?= 8192
 FP_BUDGET_POSE_STACK ?= 2048

@@ -24,7 +24,8 @@ FAILS=0
 CHECKS=0
 rm -rf "$T"
 mkdir -p "$T" || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
+trap 'rm -rf "$T"' EXIT
+trap 'exit 130' INT TERM
 fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
 # run NAME CMD... : stdout to $T/NAME.out, stderr to $T/NAME.err, exit 0 wanted
 run() {

@@ -29,15 +29,17 @@ chmod +x "$T/bin/pkg-config"
 OBJ=$T/out/ports/file/file.o
 GOALS="lib ports $T/out/vvs"
 # mk/features.mk detects: VVS_WITH_* must come from the stand-in, not the environment
+# (PNG and libcamera off: only the time of building them twice would change)
 b() { env -u VVS_WITH_TURBOJPEG STAMP_TEST_JPEG=$1 "$MAKE" --no-print-directory -j2 \
-        BUILDDIR=$T/out PKG_CONFIG="$PWD/$T/bin/pkg-config" ${2:-} $GOALS; }
+        BUILDDIR=$T/out PKG_CONFIG="$PWD/$T/bin/pkg-config" VVS_WITH_PNG=0 VVS_WITH_LIBCAMERA=0 \
+        ${2:-} $GOALS; }
 uses_jpeg() { nm "$OBJ" 2>/dev/null | grep -q ' U tjDecompress'; }
 
 b 0 >"$T/off.log" 2>&1 || { fail "build with JPEG hidden"; tail -20 "$T/off.log"; }
 check; uses_jpeg && fail "JPEG hidden, but $OBJ calls libturbojpeg"
 check; b 0 -q || fail "same configuration again: make -q says something is out of date"
 sleep 1
-b 1 -q && { check; fail "JPEG installed: make -q says nothing to rebuild"; }
+check; b 1 -q && fail "JPEG installed: make -q says nothing to rebuild"
 b 1 >"$T/on.log" 2>&1 || { fail "build with JPEG"; tail -20 "$T/on.log"; }
 check; uses_jpeg || fail "JPEG installed, but $OBJ was not rebuilt with it"
 check; "$T/out/vvs" detect --help | grep -q 'this build reads .*JPEG' || fail "tool not relinked with JPEG"
