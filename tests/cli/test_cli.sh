@@ -11,6 +11,7 @@
 # Debian's python3-opencv, that cv2.FileStorage reads what we write and we
 # read what it writes (including OpenCV's calibration-sample layout).
 set -u
+. "$(dirname "$0")/../support/check.sh"
 
 CLI=${VVS_CLI:?set VVS_CLI to the vvs tool}
 BD=${VVS_BUILDDIR:-build}
@@ -23,43 +24,13 @@ rm -rf "$T"
 mkdir -p "$T" || exit 1
 trap 'rm -rf "$T"' EXIT INT TERM
 
-fail() {
-    echo "FAIL: $*"
-    FAILS=$((FAILS + 1))
-}
-ok() {
-    CHECKS=$((CHECKS + 1))
-}
 
 if [ ! -x "$PY" ]; then
     echo "test_cli.sh: $PY is needed to check the JSON output"
     exit 1
 fi
 
-# run NAME EXPECTED_RC CMD... : stdout to $T/NAME.out, stderr to $T/NAME.err
-# (sh has no local variables: each helper uses its own prefix)
-run() {
-    r_name=$1
-    r_want=$2
-    shift 2
-    "$@" >"$T/$r_name.out" 2>"$T/$r_name.err"
-    r_got=$?
-    if [ "$r_got" -ne "$r_want" ]; then
-        fail "$r_name: exit $r_got, want $r_want: $*"
-        sed 's/^/    /' "$T/$r_name.err" | head -5
-        return 1
-    fi
-    ok
-    return 0
-}
 
-# expect_in FILE TEXT NAME : FILE contains TEXT (fixed string)
-expect_in() {
-    if grep -F -q -- "$2" "$1"; then ok; else
-        fail "$3: '$2' not in $(basename "$1"):"
-        sed 's/^/    /' "$1" | head -5
-    fi
-}
 
 # py NAME SCRIPT ARGS... : a Python check; non-zero exit is a failure
 py() {

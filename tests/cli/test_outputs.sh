@@ -18,6 +18,7 @@
 #
 # Env: VVS_CLI (the built tool), VVS_BUILDDIR (scratch space).
 set -u
+. "$(dirname "$0")/../support/check.sh"
 
 CLI=${VVS_CLI:?set VVS_CLI to the vvs tool}
 BD=${VVS_BUILDDIR:-build}
@@ -35,13 +36,6 @@ rm -rf "$T"
 mkdir -p "$T" && cd "$T" || exit 1
 trap 'rm -rf "$T"' EXIT INT TERM
 
-fail() {
-    echo "FAIL: $*"
-    FAILS=$((FAILS + 1))
-}
-ok() {
-    CHECKS=$((CHECKS + 1))
-}
 # check NAME CMD... : CMD succeeds (a test(1) expression, cmp, ...)
 check() {
     c_name=$1
@@ -49,29 +43,7 @@ check() {
     if "$@"; then ok; else fail "$c_name: $*"; fi
 }
 
-# run NAME EXPECTED_RC CMD... : stdout to $T/NAME.out, stderr to $T/NAME.err
-run() {
-    r_name=$1
-    r_want=$2
-    shift 2
-    "$@" >"$T/$r_name.out" 2>"$T/$r_name.err"
-    r_got=$?
-    if [ "$r_got" -ne "$r_want" ]; then
-        fail "$r_name: exit $r_got, want $r_want: $*"
-        sed 's/^/    /' "$T/$r_name.err" | head -5
-        return 1
-    fi
-    ok
-    return 0
-}
 
-# expect_in FILE TEXT NAME : FILE contains TEXT (fixed string)
-expect_in() {
-    if grep -F -q -- "$2" "$1"; then ok; else
-        fail "$3: '$2' not in $(basename "$1"):"
-        sed 's/^/    /' "$1" | head -5
-    fi
-}
 
 # no_tmp NAME DIR : no temporary file left in DIR
 no_tmp() {

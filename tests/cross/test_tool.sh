@@ -11,6 +11,7 @@
 # same code with -ffp-contract=off, only libm may differ by an ulp; and it is
 # right: px, py within CAL_F of the truth, u0, v0 within CAL_C px.
 set -u
+. "$(dirname "$0")/../support/check.sh"
 HOST=${HOST_CLI:?set HOST_CLI}
 CROSS=${CROSS_CLI:?set CROSS_CLI}
 RUN=${CROSS_RUN:?set CROSS_RUN}
@@ -26,39 +27,26 @@ rm -rf "$T"
 mkdir -p "$T" || exit 1
 trap 'rm -rf "$T"' EXIT
 trap 'exit 130' INT TERM
-fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
-# run NAME CMD... : stdout to $T/NAME.out, stderr to $T/NAME.err, exit 0 wanted
-run() {
-    r_name=$1
-    shift
-    CHECKS=$((CHECKS + 1))
-    if ! "$@" >"$T/$r_name.out" 2>"$T/$r_name.err"; then
-        fail "$r_name: $*"
-        sed 's/^/    /' "$T/$r_name.err" | head -5
-        return 1
-    fi
-}
-
 # shellcheck disable=SC2086  # CROSS_RUN is a command line
-run help $RUN "$CROSS" detect --help
+run help 0 $RUN "$CROSS" detect --help
 for f in PNG JPEG; do
-    CHECKS=$((CHECKS + 1))
+    ok
     grep -q "this build reads .*$f" "$T/help.out" || fail "the cross-built tool does not read $f: $(grep 'this build reads' "$T/help.out")"
 done
 
-run truth "$HOST" synth -o "$T/unused.pts" --views 1 --truth "$T/truth.yaml" --json
+run truth 0 "$HOST" synth -o "$T/unused.pts" --views 1 --truth "$T/truth.yaml" --json
 B=chessboard:9x6:0.025
 i=0
 for look in 0.50,10,0,0 0.50,25,90,-10 0.50,25,200,5 0.55,40,45,0 0.55,40,135,15 0.45,15,320,20; do
     case $i in 0|2|4) ext=png ;; *) ext=jpg ;; esac
-    run "render_$i" $RUN "$CROSS" render --target "$B" --camera "$T/truth.yaml" --look "$look" \
+    run "render_$i" 0 $RUN "$CROSS" render --target "$B" --camera "$T/truth.yaml" --look "$look" \
         --noise 2 --blur 0.7 --seed "$i" -o "$T/view$i.$ext"
     i=$((i + 1))
 done
-run cal_cross $RUN "$CROSS" calibrate --target "$B" "$T"/view?.* --json
-run cal_host "$HOST" calibrate --target "$B" "$T"/view?.* --json
+run cal_cross 0 $RUN "$CROSS" calibrate --target "$B" "$T"/view?.* --json
+run cal_host 0 "$HOST" calibrate --target "$B" "$T"/view?.* --json
 
-CHECKS=$((CHECKS + 1))
+ok
 if ! "$PY" -c '
 import json, sys
 c, h, t = (json.load(open(p)) for p in sys.argv[1:4])
