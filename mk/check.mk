@@ -2,14 +2,15 @@
 #
 # tests/run_stages.sh runs check-stage-<name> for each name of CHECK_STAGES,
 # prints one line per stage (duration, tests passed) and a summary, and stops
-# at the first failure; each stage's output is also in build/check/<name>.log.
+# at the first failure; each stage's output is in build/check/<name>.log (its
+# last lines are printed when it fails).
 # `make check CHECK_STAGES="host-gcc-double demo"` runs some;
 # `make check-stage-<name>` runs one alone.  Builds inside a stage use
 # CHECK_JOBS parallel jobs (default: the number of CPUs).
 #
 # What each stage needs is installed by the first (deps): the groups of
 # mk/deps.mk that the suite uses.  On a fresh Debian 12 machine (root, make,
-# a C compiler) the whole suite takes about 40 minutes on 2 cores.
+# a C compiler) the whole suite took 36-42 minutes on 2 cores (README).
 CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double host-clang-float \
   san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
   fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
@@ -25,7 +26,7 @@ check:
 
 check-stage-deps:
 	$(call vvs_deps_install,$(foreach g,$(CHECK_DEPS),$(VVS_PKGS_$(g))))
-# $(1) stage suffix: the host configurations of `make test`
+# the host configurations of `make test` (stage suffix: compiler, precision)
 check-stage-host-gcc-double check-stage-host-gcc-float: check-stage-host-gcc-%:
 	+$(check_make) test VVS_REAL=$*
 check-stage-host-clang-double check-stage-host-clang-float: check-stage-host-clang-%:
