@@ -49,7 +49,7 @@ LDFLAGS += $(SANFLAGS)
 LDLIBS += -lm
 
 LIB := $(BUILDDIR)/libvvs.a
-CORE_OBJ := $(patsubst ./src/%.c,$(BUILDDIR)/src/%.o,$(VVS_CORE_SRC))
+CORE_OBJ := $(call vvs_core_obj,$(BUILDDIR))
 
 # Host side: file formats and CLI helpers (examples/common), the tool.
 HOST_SRC := $(sort $(wildcard examples/common/*.c))
@@ -97,12 +97,7 @@ examples: $(CLI)
 $(BUILDDIR)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
-$(BUILDDIR)/src/%.o: src/%.c
-	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
-$(LIB): $(CORE_OBJ)
-	@mkdir -p $(dir $@)
-	rm -f $@ && $(AR) rcs $@ $^
+$(eval $(call vvs_core_rules,$(BUILDDIR),$$(CC),$$(AR),$$(CPPFLAGS) $$(CFLAGS)))
 $(HOSTLIB): $(HOST_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^
@@ -166,4 +161,4 @@ help:
 	@echo "make bench    instruction ratios against OpenCV and ViSP"
 	@echo "make clean     remove build/"
 
--include $(CORE_OBJ:.o=.d) $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d)
+-include $(HOST_OBJ:.o=.d) $(TEST_SUPPORT_OBJ:.o=.d) $(TEST_BIN:=.d)

@@ -41,25 +41,19 @@ FP_$(1)_REAL := $$(word 2,$$(subst -, ,$(1)))
 FP_$(1)_CC := $$(FP_CC_$$(FP_$(1)_CPU))gcc
 FP_$(1)_FLAGS := -std=c99 -MMD -MP $$(FP_OPT) $$(FP_CPU_$$(FP_$(1)_CPU)) -Iinclude -Iexamples/firmware \
                  $$(if $$(filter float,$$(FP_$(1)_REAL)),-DVVS_USE_FLOAT)
-FP_$(1)_OBJ := $$(patsubst ./src/%.c,$(FP_BUILD)/$(1)/src/%.o,$$(VVS_CORE_SRC))
--include $$(FP_$(1)_OBJ:.o=.d)
 FP_$(1)_APP := $(FP_BUILD)/$(1)/probe_main.o \
                $$(if $$(FP_BARE_$$(FP_$(1)_CPU)),$(FP_BUILD)/$(1)/startup.o $(FP_BUILD)/$(1)/semihost.o)
 FP_$(1)_LD := $$(FP_$(1)_CC) $$(FP_CPU_$$(FP_$(1)_CPU)) $$(if $$(FP_BARE_$$(FP_$(1)_CPU)),$$(FP_BARE_LDFLAGS)) \
               -Wl,--gc-sections
 FP_$(1)_LDLIBS := $$(if $$(FP_BARE_$$(FP_$(1)_CPU)),$$(FP_LIBS),-lm)
 
-$(FP_BUILD)/$(1)/src/%.o: src/%.c
-	@mkdir -p $$(dir $$@)
-	$$(FP_$(1)_CC) $$(FP_$(1)_FLAGS) -c $$< -o $$@
+$(call vvs_core_rules,$(FP_BUILD)/$(1),$$(FP_$(1)_CC),$$(FP_CC_$$(FP_$(1)_CPU))ar,$$(FP_$(1)_FLAGS))
 $(FP_BUILD)/$(1)/%.o: examples/firmware/%.c
 	@mkdir -p $$(dir $$@)
 	$$(FP_$(1)_CC) $$(FP_$(1)_FLAGS) -c $$< -o $$@
 $(FP_BUILD)/$(1)/probe_main.o: tests/footprint/probe_main.c
 	@mkdir -p $$(dir $$@)
 	$$(FP_$(1)_CC) $$(FP_$(1)_FLAGS) -c $$< -o $$@
-$(FP_BUILD)/$(1)/libvvs.a: $$(FP_$(1)_OBJ)
-	rm -f $$@ && $$(FP_CC_$$(FP_$(1)_CPU))ar rcs $$@ $$^
 # three links: nothing kept, every public function kept, vvs_pose_solve kept
 $(FP_BUILD)/$(1)/sizes.txt: $(FP_BUILD)/$(1)/libvvs.a $$(FP_$(1)_APP) tests/footprint/mapsize.py
 	$$(FP_$(1)_LD) -Wl,-Map=$(FP_BUILD)/$(1)/base.map $$(FP_$(1)_APP) $(FP_BUILD)/$(1)/libvvs.a \

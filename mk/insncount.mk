@@ -44,13 +44,7 @@ INSN_$(1)_CPU := $$(word 1,$$(subst -, ,$(1)))
 INSN_$(1)_CC := $$(INSN_CC_$$(INSN_$(1)_CPU))
 INSN_$(1)_FLAGS := -std=c99 -MMD -MP -O2 -g -ffp-contract=off -fno-math-errno -Iinclude -Iexamples/firmware \
                    $$(if $$(filter float,$$(word 2,$$(subst -, ,$(1)))),-DVVS_USE_FLOAT)
-INSN_$(1)_OBJ := $$(patsubst ./src/%.c,$(INSN_BUILD)/$(1)/src/%.o,$$(VVS_CORE_SRC))
--include $$(INSN_$(1)_OBJ:.o=.d)
-$(INSN_BUILD)/$(1)/src/%.o: src/%.c
-	@mkdir -p $$(dir $$@)
-	$$(INSN_$(1)_CC) $$(INSN_$(1)_FLAGS) -c $$< -o $$@
-$(INSN_BUILD)/$(1)/libvvs.a: $$(INSN_$(1)_OBJ)
-	rm -f $$@ && $$(INSN_$(1)_CC:gcc=ar) rcs $$@ $$^
+$(call vvs_core_rules,$(INSN_BUILD)/$(1),$$(INSN_$(1)_CC),$$(INSN_$(1)_CC:gcc=ar),$$(INSN_$(1)_FLAGS))
 $(INSN_BUILD)/$(1)/bench%: $(INSN_BUILD)/$(1)/libvvs.a $$(addprefix examples/firmware/,$$(INSN_APP)) firmware-gen
 	$$(INSN_$(1)_CC) $$(INSN_$(1)_FLAGS) -DFW_BENCH=$$* -no-pie -Wl,-Map=$$@.map \
 	  $$(addprefix examples/firmware/,$$(INSN_APP)) $(FW_BUILD)/gen/fw_data.c $$< -lm -o $$@

@@ -1,6 +1,7 @@
 # Makefile - the vvs firmware example: bare-metal Cortex-M, arm-none-eabi-gcc
 # with newlib (nano), static memory only.  A firmware project builds vvs the
-# same way: include vvs.mk, compile $(VVS_CORE_SRC) with $(VVS_CFLAGS).
+# same way: include vvs.mk, and let vvs_core_rules write the library's rules
+# (or compile $(VVS_CORE_SRC) with $(VVS_CFLAGS) itself).
 #
 #   make TARGET=m4f VVS_REAL=float    Cortex-M4F (FPv4-SP), QEMU mps2-an386
 #   make TARGET=m7 VVS_REAL=double    Cortex-M7 (FPv5-D16), QEMU mps2-an500
@@ -71,9 +72,9 @@ HOST_CFLAGS := -std=c99 $(WARN) -O2 -ffp-contract=off -fno-math-errno
 # the host run of the example uses this build's precision; gen_data is
 # always double (it writes the doubles that every build rounds)
 HOST_REAL_CFLAGS := $(VVS_CFLAGS)
-HOST_DOUBLE_CFLAGS := -I$(VVS_DIR)/include
+HOST_DOUBLE_CFLAGS := $(call vvs_cflags,double)
 
-CORE_OBJ := $(patsubst $(VVS_DIR)/src/%.c,$(BUILDDIR)/core/%.o,$(VVS_CORE_SRC))
+CORE_OBJ := $(call vvs_core_obj,$(BUILDDIR))
 APP_SRC := main.c fw_problem.c fw_fmt.c startup.c semihost.c
 APP_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(APP_SRC)) $(BUILDDIR)/fw_data.o $(BUILDDIR)/fw_expect.o
 LIB := $(BUILDDIR)/libvvs.a
@@ -97,9 +98,7 @@ endif
 all: $(ELF)
 gen: $(DATA_C) $(GENDIR)/fw_expect_float.c $(GENDIR)/fw_expect_double.c
 
-$(BUILDDIR)/core/%.o: $(VVS_DIR)/src/%.c
-	@mkdir -p $(dir $@)
-	$(CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
+$(eval $(call vvs_core_rules,$(BUILDDIR),$$(CC),$$(CROSS)ar,$$(FW_CFLAGS)))
 $(BUILDDIR)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
@@ -109,9 +108,6 @@ $(BUILDDIR)/fw_data.o: $(DATA_C)
 $(BUILDDIR)/fw_expect.o: $(EXPECT_C)
 	@mkdir -p $(dir $@)
 	$(CC) $(FW_CFLAGS) -c $< -o $@
-$(LIB): $(CORE_OBJ)
-	@mkdir -p $(dir $@)
-	rm -f $@ && $(CROSS)ar rcs $@ $^
 
 # Links and proves no allocator came along: newlib's malloc family and
 # _sbrk must be absent from the image (the map file says who pulled what).
@@ -135,21 +131,21 @@ bench: $(BENCH_ELF)
 $(CORE_OBJ) $(APP_OBJ) $(BENCH_ELF:.elf=.o) $(ELF) $(BENCH_ELF): $(FW_STAMP)
 
 # Host programs: the data generator (double) and the expected results
-# (this build's precision), from the core sources directly.  FW_NO_GEN=1
+# (this build's precision), linked with the core built for the build
+# machine by the same rules, in GENDIR/host-<real>/.  FW_NO_GEN=1
 # takes GENDIR's files as they are (the top-level make generates them once
 # and then builds several targets in parallel from them).
+HOST_LIB = $(GENDIR)/host-$(1)/libvvs.a
+$(foreach r,double float,$(eval $(call vvs_core_rules,$(GENDIR)/host-$(r),$$(HOSTCC),ar,$$(HOST_CFLAGS) $(call vvs_cflags,$(r)))))
 ifneq ($(FW_NO_GEN),1)
-VVS_HDRS := $(wildcard $(VVS_DIR)/include/*.h $(VVS_DIR)/include/vvs/*.h $(VVS_DIR)/src/*.h)
-$(GENDIR)/gen_data: gen_data.c $(VVS_DIR)/examples/common/synth.c $(VVS_CORE_SRC) $(VVS_HDRS)
+$(GENDIR)/gen_data: gen_data.c $(VVS_DIR)/examples/common/synth.c $(call HOST_LIB,double)
 	@mkdir -p $(dir $@)
-	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) -I$(VVS_DIR)/examples/common $(filter %.c,$^) -lm -o $@
+	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) -I$(VVS_DIR)/examples/common $^ -lm -o $@
 $(DATA_C): $(GENDIR)/gen_data
 	$< > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@
 HOST_DESC = $(shell $(HOSTCC) -dumpmachine) $(notdir $(HOSTCC)) $(shell $(HOSTCC) -dumpversion) -O2 -ffp-contract=off
-$(GENDIR)/gen_expect_double: gen_expect.c fw_problem.c fw_problem.h $(DATA_C) $(VVS_CORE_SRC) $(VVS_HDRS)
-	$(HOSTCC) $(HOST_CFLAGS) -I$(VVS_DIR)/include -I. gen_expect.c fw_problem.c $(DATA_C) $(VVS_CORE_SRC) -lm -o $@
-$(GENDIR)/gen_expect_float: gen_expect.c fw_problem.c fw_problem.h $(DATA_C) $(VVS_CORE_SRC) $(VVS_HDRS)
-	$(HOSTCC) $(HOST_CFLAGS) -I$(VVS_DIR)/include -DVVS_USE_FLOAT -I. gen_expect.c fw_problem.c $(DATA_C) $(VVS_CORE_SRC) -lm -o $@
+$(GENDIR)/gen_expect_%: gen_expect.c fw_problem.c fw_problem.h $(DATA_C) $(GENDIR)/host-%/libvvs.a
+	$(HOSTCC) $(HOST_CFLAGS) $(call vvs_cflags,$*) -I. $(filter %.c %.a,$^) -lm -o $@
 $(GENDIR)/fw_expect_%.c: $(GENDIR)/gen_expect_%
 	$< "$(HOST_DESC)" > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@
 
@@ -157,7 +153,7 @@ endif
 
 # The example on the build machine (same program, stdio instead of
 # semihosting): the host agrees with itself exactly.
-$(GENDIR)/fw_host_$(VVS_REAL): main.c fw_problem.c fw_fmt.c host.c $(DATA_C) $(EXPECT_C) $(VVS_CORE_SRC)
+$(GENDIR)/fw_host_$(VVS_REAL): main.c fw_problem.c fw_fmt.c host.c $(DATA_C) $(EXPECT_C) $(call HOST_LIB,$(VVS_REAL))
 	$(HOSTCC) $(HOST_CFLAGS) $(HOST_REAL_CFLAGS) -I. -DFW_TARGET='"host"' $^ -lm -o $@
 host: $(GENDIR)/fw_host_$(VVS_REAL)
 	$<
@@ -175,4 +171,4 @@ run: $(ELF)
 clean:
 	rm -rf $(BUILDDIR)
 
--include $(CORE_OBJ:.o=.d) $(APP_OBJ:.o=.d) $(BENCH_OPS:%=$(BUILDDIR)/bench%.d)
+-include $(APP_OBJ:.o=.d) $(BENCH_OPS:%=$(BUILDDIR)/bench%.d)
