@@ -51,10 +51,12 @@ LDLIBS += -lm
 LIB := $(BUILDDIR)/libvvs.a
 CORE_OBJ := $(patsubst ./src/%.c,$(BUILDDIR)/src/%.o,$(VVS_CORE_SRC))
 
-# Host side: file formats and CLI helpers (examples/common), the tool.
-HOST_SRC := $(sort $(wildcard examples/common/*.c))
-HOST_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(HOST_SRC))
-HOSTLIB := $(BUILDDIR)/libhost.a
+# Host layer (src/host/, include/vvs/host/: file formats, may allocate) and
+# the CLI helpers still in examples/common; objects under $(BUILDDIR)/host/,
+# not under a /src/ path (that is the core's).
+HOST_SRC := $(sort $(wildcard src/host/*.c examples/common/*.c))
+HOST_OBJ := $(patsubst src/host/%.c,$(BUILDDIR)/host/%.o,$(patsubst examples/%.c,$(BUILDDIR)/examples/%.o,$(HOST_SRC)))
+HOSTLIB := $(BUILDDIR)/libvvs_host.a
 CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
 CLI := $(BUILDDIR)/vvs
 
@@ -73,7 +75,7 @@ TEST_LIBS := -lcmocka -lm
 # Module fragments (ports, firmware, cross checks, benchmarks) add their own
 # rules and may append to TEST_BIN and TEST_SH; mk/check.mk lists the stages
 # of `make check`.
-# What the vvs tool links beyond libhost and libvvs (mk/tool.mk fills them).
+# What the vvs tool links beyond libvvs_host and libvvs (mk/tool.mk fills them).
 CLI_EXTRA_LIBS :=
 CLI_EXTRA_LDLIBS :=
 # Debian packages of the host test suite (clang's runtime is for the
@@ -100,6 +102,9 @@ $(BUILDDIR)/%.o: %.c
 $(BUILDDIR)/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILDDIR)/host/%.o: src/host/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 $(LIB): $(CORE_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^
@@ -108,7 +113,7 @@ $(HOSTLIB): $(HOST_OBJ)
 	rm -f $@ && $(AR) rcs $@ $^
 $(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(CLI_EXTRA_LIBS) $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
 
 # aarch64-linux-gnu-gcc 12 (float) ICEs vectorising a reduction in this test
 $(BUILDDIR)/tests/test_pose_engine: TEST_CPPFLAGS += -fno-tree-vectorize

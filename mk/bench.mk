@@ -44,9 +44,9 @@ $(eval $(call vvs_deps,bench))
 # the core and the host helpers (synth.c) in the bench's own build dir, by a
 # sub-make whose BUILDDIR is that dir (there the top Makefile's rules apply)
 ifneq ($(BUILDDIR),$(BENCH_LIBDIR))
-$(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libhost.a: FORCE_BENCH_LIB
+$(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libvvs_host.a: FORCE_BENCH_LIB
 	+@$(MAKE) --no-print-directory BUILDDIR=$(BENCH_LIBDIR) VVS_REAL=double DEBUG=0 SAN=0 \
-	  $(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libhost.a
+	  $(BENCH_LIBDIR)/libvvs.a $(BENCH_LIBDIR)/libvvs_host.a
 .PHONY: FORCE_BENCH_LIB
 FORCE_BENCH_LIB:
 endif
@@ -55,8 +55,8 @@ $(BENCH_DIR)/obj/%.o: tests/bench/%.cpp | deps-bench
 	@mkdir -p $(dir $@)
 	$(CXX) $(VVS_CFLAGS) -Iexamples/common $(BENCH_PEER_CFLAGS) $(BENCH_CXXFLAGS) -MMD -MP -c $< -o $@
 
-$(BENCH_BIN): $(BENCH_OBJ) $(BENCH_LIBDIR)/libhost.a $(BENCH_LIBDIR)/libvvs.a
-	$(CXX) $(BENCH_CXXFLAGS) $(BENCH_OBJ) $(BENCH_LIBDIR)/libhost.a $(BENCH_LIBDIR)/libvvs.a $(BENCH_LDLIBS) -o $@
+$(BENCH_BIN): $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvs_host.a $(BENCH_LIBDIR)/libvvs.a
+	$(CXX) $(BENCH_CXXFLAGS) $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvs_host.a $(BENCH_LIBDIR)/libvvs.a $(BENCH_LDLIBS) -o $@
 
 $(BENCH_SHIM): tests/bench/hwy_shim.c
 	@mkdir -p $(dir $@)

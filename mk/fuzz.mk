@@ -37,7 +37,9 @@ FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_CFLAGS = -std=c99 -g -O1 $(FUZZ_SAN) -DVVS_LIBFUZZER $(VVS_CFLAGS) -Iexamples/common $(IMAGE_IO_DEFS)
 FUZZ_ALL = $(FUZZ_TARGETS) $(addprefix detect_,$(DETECT_FUZZ))
 FUZZ_RUN ?= $(FUZZ_ALL)
-FUZZ_OBJ = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(VVS_CORE_SRC:./%=%) $(HOST_SRC))
+# (the host layer's objects under obj/host/: a /src/ path is the core's)
+FUZZ_OBJ = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(VVS_CORE_SRC:./%=%) $(filter-out src/host/%,$(HOST_SRC))) \
+           $(patsubst src/host/%.c,$(FUZZ_DIR)/obj/host/%.o,$(filter src/host/%,$(HOST_SRC)))
 FUZZ_BIN = $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FUZZ_RUN))
 # per-target seeds and options (default: tests/fuzz/corpus/<target>, 4 KiB inputs)
 FUZZ_SEEDS_detect_chessboard := tests/fuzz/corpus/chessboard
@@ -50,6 +52,9 @@ FUZZ_OPTS_detect_circles := -max_len=300000 -timeout=10
 VVS_PKGS_fuzz := clang libclang-rt-14-dev libturbojpeg0-dev libpng-dev pkg-config
 $(eval $(call vvs_deps,fuzz))
 $(FUZZ_DIR)/obj/%.o: %.c | deps-fuzz
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_DIR)/obj/host/%.o: src/host/%.c | deps-fuzz
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 $(FUZZ_DIR)/libfuzzvvs.a: $(FUZZ_OBJ)

@@ -7,8 +7,8 @@
 # Knobs: VVS_WITH_TURBOJPEG=0|1 decodes MJPEG in the V4L2 port and the file
 #        port; VVS_WITH_LIBCAMERA=0|1 builds the libcamera port (both
 #        detected for the target by mk/features.mk).
-# A program using the ports links  libports.a [liblcport.a] libvvs.a
-# plus $(PORTS_LDLIBS).
+# A program using the ports links  libports.a [liblcport.a] libvvs_host.a
+# libvvs.a plus $(PORTS_LDLIBS) and the image libraries (mk/tool.mk).
 
 # First rule of the fragment, so the default goal stays `all`.
 all: ports
@@ -52,10 +52,12 @@ $(LIBCAMERALIB): $(LIBCAMERA_OBJ)
 ports: $(PORTS_ALL)
 
 # Unit tests of the ports (tests/unit/test_<port>.c are already in TEST_BIN
-# by the top wildcard); they link the port library in front of the core.
+# by the top wildcard); they link the port library in front of the host
+# layer (the file port decodes with it) and the core.  (= : IMAGE_IO_LDLIBS
+# is mk/tool.mk's.)
 PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_fake test_file)
 $(PORTS_TESTS): $(PORTSLIB)
-$(PORTS_TESTS): TEST_LIBS := $(PORTSLIB) $(LIB) $(PORTS_LDLIBS) -lcmocka -lm
+$(PORTS_TESTS): TEST_LIBS = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS)) -lcmocka -lm
 $(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)
 
 # tests/unit/test_libcamera.cpp compiles to a "skipped" stub without

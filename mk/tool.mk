@@ -1,11 +1,11 @@
-# tool.mk - what the vvs tool links beyond libhost + libvvs: image
+# tool.mk - what the vvs tool links beyond libvvs_host + libvvs: image
 # formats and the capture ports (issues 4 and 5).
 #
-# Knobs: VVS_WITH_PNG=0|1 lets examples/common/image_io.c read and write
+# Knobs: VVS_WITH_PNG=0|1 lets src/host/imgfile.c read and write
 #        PNG; JPEG follows VVS_WITH_TURBOJPEG (both detected for the target
 #        by mk/features.mk).
 # The top Makefile's $(CLI) rule links
-#   $(CLI_SRC) $(HOSTLIB) $(CLI_EXTRA_LIBS) $(LIB) ... $(LDLIBS) $(CLI_EXTRA_LDLIBS)
+#   $(CLI_SRC) $(CLI_EXTRA_LIBS) $(HOSTLIB) $(LIB) ... $(LDLIBS) $(CLI_EXTRA_LDLIBS)
 # and this fragment fills the two variables.  (Included after ports.mk.)
 #   $(BUILDDIR)/vvs-libcamera.so   the libcamera port as a module (below)
 
@@ -19,10 +19,11 @@ ifeq ($(VVS_WITH_PNG),1)
 IMAGE_IO_DEFS += -DVVS_WITH_PNG $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags libpng))
 IMAGE_IO_LDLIBS += $(shell $(PKG_CONFIG) --libs libpng)
 endif
-$(BUILDDIR)/examples/common/image_io.o: CPPFLAGS += $(IMAGE_IO_DEFS)
+$(BUILDDIR)/host/imgfile.o: CPPFLAGS += $(IMAGE_IO_DEFS)
 
-# The tool: the ports in front of the core, then the ports' and image_io's
-# libraries (libturbojpeg once).
+# The tool: the ports in front of the host layer (the file port decodes
+# with it) and the core, then the ports' and imgfile's libraries
+# (libturbojpeg once).
 CLI_EXTRA_LIBS += $(PORTSLIB)
 CLI_EXTRA_LDLIBS += $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS))
 $(CLI): $(PORTSLIB)

@@ -11,10 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
-#include "image_io.h"
+#include "vvs/host/camfile.h"
+#include "vvs/host/imgfile.h"
 #include "source.h"
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 
 static const char usage[] =
     "usage: vvs pose --points FILE (--camera FILE | --intrinsics px,py,u0,v0) [options]\n"
@@ -49,9 +49,9 @@ int cmd_pose(int argc, char **argv)
     char **images = NULL;
     int nimages = 0, nfound = 0;
     cli_image_result *imres = NULL;
-    char spec[TARGETSPEC_MAX_LEN] = "";
+    char spec[VVS_TARGETSPEC_MAX_LEN] = "";
     int json = 0, i, rc_exit = CLI_OK;
-    pts_set *ps = NULL;
+    vvs_pts_set *ps = NULL;
     vvs_camera cam;
     vvs_solve_opts opts;
     cli_view_result *vres = NULL;
@@ -122,8 +122,8 @@ int cmd_pose(int argc, char **argv)
         opts.max_iter = (int32_t)n;
     }
     if (camera) {
-        diag d;
-        if (camfile_read(camera, &cam, NULL, &d) != VVS_OK) {
+        vvs_diag d;
+        if (vvs_camfile_read(camera, &cam, NULL, &d) != VVS_OK) {
             cli_diag(cmd, camera, &d);
             goto usage_out;
         }
@@ -143,7 +143,7 @@ int cmd_pose(int argc, char **argv)
         vvs_target t;
         if (cli_parse_target(cmd, target_s, &t) != 0)
             goto usage_out;
-        targetspec_format(&t, spec, sizeof spec);
+        vvs_targetspec_format(&t, spec, sizeof spec);
         if (glob_s && src_glob(cmd, glob_s, &images, &nimages) != 0)
             goto usage_out;
         if (nimages == 0) {
@@ -181,7 +181,7 @@ int cmd_pose(int argc, char **argv)
     }
 
     for (i = 0; i < ps->nviews; i++) {
-        const pts_view *pv = &ps->views[i];
+        const vvs_pts_view *pv = &ps->views[i];
         const vvs_point *pts = ps->pts + pv->first;
         cli_view_result *v = &vres[i];
         vvs_report rep;

@@ -24,6 +24,6 @@ typedef struct collect_stats {
  * (may be NULL; o->nviews entries) receives the synthetic true pose of each
  * view kept.  0 (however many views were kept) or -1 (message printed). */
 int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *o,
-                      pts_set **out, collect_stats *st, vvs_pose *truth);
+                      vvs_pts_set **out, collect_stats *st, vvs_pose *truth);
 
 #endif /* VVS_CLI_COLLECT_H */

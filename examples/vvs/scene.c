@@ -100,7 +100,7 @@ vvs_err scene_view_pose(const scene_opts *o, const vvs_camera *cam, const vvs_ve
     return rc;
 }
 
-vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, pts_set *s, vvs_pose *poses,
+vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, vvs_pts_set *s, vvs_pose *poses,
                    synth_rng *guess_rng)
 {
     static vvs_vec3 obj[SCENE_MAX_OBJ];
@@ -118,7 +118,7 @@ vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, pts_set *s, vvs_p
         double az = 137.50776 * (double)i;   /* golden angle: azimuths spread evenly */
         double roll = -15.0 + 30.0 * synth_uniform(&rng);
         vvs_err rc;
-        diag d;
+        vvs_diag d;
         if (o->rig) /* the rig is seen from its open side */
             az = 45.0 + 40.0 * (synth_uniform(&rng) - 0.5);
         rc = scene_view_pose(o, cam, obj, nobj, i, o->nviews, tilt, az, roll, &poses[i]);
@@ -135,7 +135,7 @@ vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, pts_set *s, vvs_p
             for (k = 3; k < 6; k++)
                 g[k] += (vvs_real)(0.02 * synth_gauss(guess_rng));
         }
-        rc = pts_add_view(s, name, guess_rng ? g : NULL, pts, nobj, &d);
+        rc = vvs_pts_add_view(s, name, guess_rng ? g : NULL, pts, nobj, &d);
         if (rc != VVS_OK)
             return rc;
     }

@@ -9,7 +9,7 @@
 
 #include "vvs.h"
 #include "synth.h"
-#include "pts.h"
+#include "vvs/host/pts.h"
 
 #define SCENE_MAX_OBJ 256 /* object points of one target */
 
@@ -38,7 +38,7 @@ vvs_err scene_view_pose(const scene_opts *o, const vvs_camera *cam, const vvs_ve
 /* All o->nviews views into s ("v00", "v01"...), true poses into poses.
  * guess_rng non-NULL: each view gets a guess line, the truth perturbed by
  * N(0, 5 mm) and N(0, 0.02 rad) drawn from it. */
-vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, pts_set *s, vvs_pose *poses,
+vvs_err scene_make(const scene_opts *o, const vvs_camera *cam, vvs_pts_set *s, vvs_pose *poses,
                    synth_rng *guess_rng);
 
 #endif /* VVS_CLI_SCENE_H */

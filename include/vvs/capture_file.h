@@ -11,9 +11,12 @@
  *   pattern with one integer conversion (%d, %u, %Nd, %0Nd; %% is a
  *   literal %) numbered from config.first until the first number with no
  *   file.  A pattern without a conversion names one file.
- * - Formats: binary (P5) and plain (P2) PGM, 8 or 16 bits (maxval other
- *   than 255 is scaled to 0..255); JPEG (decoded to grey) when built with
- *   VVS_WITH_TURBOJPEG and given config.file_buf to read it into.
+ * - Formats: what the host layer's decoder reads (vvs/host/imgfile.h,
+ *   told by the first bytes): PGM (P5, P2; 8 or 16 bits, maxval other than
+ *   255 scaled to 0..255), PPM (converted to grey), PNG when built with
+ *   libpng; JPEG when built with libturbojpeg and given config.file_buf to
+ *   read it into.  A file other than a JPEG is read into memory the host
+ *   layer allocates and frees again (the port links libvvs_host.a).
  * - open reads the first file: it fixes the size (a nonzero want.width or
  *   height that differs gives VVS_ERR_UNSUPPORTED).  Frames are decoded
  *   into the caller's mem (buffers x width x height bytes, stride = width):
@@ -88,11 +91,11 @@ extern const vvs_capture_ops vvs_file_cam_ops;
 /* {&vvs_file_cam_ops, ctx} */
 vvs_capture vvs_file_cam_capture(vvs_file_cam *ctx);
 
-/* Read one PGM (P5/P2) or, with turbojpeg, JPEG file as 8-bit grey into
- * out (stride = out->stride).  With out->data NULL only the size is read
+/* Read one image file (the formats above) as 8-bit grey into out
+ * (stride = out->stride).  With out->data NULL only the size is read
  * into *width, *height.  VVS_ERR_NOT_FOUND (no file), VVS_ERR_IO,
- * VVS_ERR_PARSE (malformed or truncated), VVS_ERR_UNSUPPORTED (another
- * format), VVS_ERR_CAPACITY (out or file_buf too small). */
+ * VVS_ERR_PARSE (malformed, truncated or larger than the decoder takes),
+ * VVS_ERR_UNSUPPORTED (another format), VVS_ERR_CAPACITY (out or file_buf too small). */
 vvs_err vvs_file_read_grey(const char *path, uint8_t *file_buf, size_t file_buf_len,
                            const vvs_image_mut *out, int32_t *width, int32_t *height);
 

@@ -1,166 +1,73 @@
-/* file.c - image files (PGM; JPEG with turbojpeg) as a frame source.
- * See vvs/capture_file.h. */
+/* file.c - image files as a frame source, decoded by the host layer
+ * (vvs/host/imgfile.h).  See vvs/capture_file.h. */
 #include "vvs/capture_file.h"
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-#ifdef VVS_WITH_TURBOJPEG
-#include <turbojpeg.h>
-#endif
+#include "vvs/host/imgfile.h"
+#include "vvs/host/textfile.h"
 
 enum { ST_CLOSED = 0, ST_OPEN = 1, ST_STREAMING = 2 };
 
-#define MAX_SIDE 16384
 #define DEFAULT_BUFFERS 2u
 #define ID_INDEX_MASK 0xffu
 #define ID_GEN(g) (((g) & 0xffffffu) << 8)
-#define CHUNK 4096 /* bytes read at a time when converting 16-bit samples */
 
 typedef struct vvs_file_internal state;
 
-/* ---- PGM ------------------------------------------------------------ */
+/* ---- one file ---------------------------------------------------- */
 
-/* Next number of a PGM: skips whitespace and # comments; consumes the one
- * character after the digits, which must be whitespace (or the end of the
- * file when at_end_ok: the last sample of a plain PGM). */
-static vvs_err next_uint(FILE *f, uint32_t *v, uint32_t max, int at_end_ok)
+/* The whole of f: a JPEG into file_buf (see vvs_file_config), anything
+ * else into memory the host layer allocates (*owned, freed by the caller). */
+static vvs_err read_all(FILE *f, uint8_t *file_buf, size_t buf_len, const uint8_t **bytes,
+                        size_t *n, char **owned)
 {
-    int ch = getc(f);
-    uint32_t n = 0, digits = 0;
-    for (;;) {
-        if (ch == '#') {
-            while (ch != '\n' && ch != '\r' && ch != EOF)
-                ch = getc(f);
-        } else if (ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' ||
-                   ch == '\f') {
-            ch = getc(f);
-        } else {
-            break;
-        }
-    }
-    while (ch >= '0' && ch <= '9') {
-        n = n * 10u + (uint32_t)(ch - '0');
-        if (n > max)
-            return VVS_ERR_PARSE;
-        digits++;
-        ch = getc(f);
-    }
-    if (digits == 0 || !(ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' ||
-                         ch == '\f' || (ch == EOF && at_end_ok)))
-        return VVS_ERR_PARSE;
-    *v = n;
-    return VVS_OK;
-}
-
-static uint8_t scale(uint32_t v, uint32_t maxval)
-{
-    if (maxval != 255)
-        v = (v * 255u + maxval / 2u) / maxval;
-    return (uint8_t)v;
-}
-
-/* PGM after its two magic bytes. */
-static vvs_err read_pgm(FILE *f, int plain, const vvs_image_mut *out, int32_t *width,
-                        int32_t *height)
-{
-    uint32_t w, h, maxval, x, y;
-    vvs_err err;
-    if ((err = next_uint(f, &w, MAX_SIDE, 0)) != VVS_OK ||
-        (err = next_uint(f, &h, MAX_SIDE, 0)) != VVS_OK ||
-        (err = next_uint(f, &maxval, 65535, 0)) != VVS_OK)
-        return err;
-    if (w == 0 || h == 0 || maxval == 0)
-        return VVS_ERR_PARSE;
-    *width = (int32_t)w;
-    *height = (int32_t)h;
-    if (!out || !out->data)
-        return VVS_OK;
-    if (out->width != (int32_t)w || out->height != (int32_t)h || out->stride < (int32_t)w)
-        return VVS_ERR_CAPACITY;
-    for (y = 0; y < h; y++) {
-        uint8_t *row = out->data + (size_t)y * (size_t)out->stride;
-        if (plain) {
-            for (x = 0; x < w; x++) {
-                uint32_t v;
-                if (next_uint(f, &v, maxval, x == w - 1 && y == h - 1) != VVS_OK)
-                    return VVS_ERR_PARSE;
-                row[x] = scale(v, maxval);
-            }
-        } else if (maxval < 256) {
-            if (fread(row, 1, w, f) != w)
-                return VVS_ERR_PARSE; /* truncated */
-            if (maxval != 255)
-                for (x = 0; x < w; x++) {
-                    if (row[x] > maxval)
-                        return VVS_ERR_PARSE;
-                    row[x] = scale(row[x], maxval);
-                }
-        } else {
-            /* 16-bit big-endian samples, converted a chunk at a time */
-            uint8_t chunk[CHUNK];
-            for (x = 0; x < w;) {
-                uint32_t n = w - x < CHUNK / 2 ? w - x : CHUNK / 2, i;
-                if (fread(chunk, 2, n, f) != n)
-                    return VVS_ERR_PARSE;
-                for (i = 0; i < n; i++) {
-                    uint32_t v = (uint32_t)chunk[2 * i] << 8 | chunk[2 * i + 1];
-                    if (v > maxval)
-                        return VVS_ERR_PARSE;
-                    row[x + i] = scale(v, maxval);
-                }
-                x += n;
-            }
-        }
-    }
-    return VVS_OK;
-}
-
-#ifdef VVS_WITH_TURBOJPEG
-/* JPEG: the whole file into file_buf, then decompressed to grey. */
-static vvs_err read_jpeg(FILE *f, uint8_t *buf, size_t buf_len, const vvs_image_mut *out,
-                         int32_t *width, int32_t *height)
-{
-    size_t n;
-    int w = 0, h = 0, sub = 0, cs = 0, ok;
-    tjhandle tj;
-    if (!buf || buf_len < 2)
-        return VVS_ERR_UNSUPPORTED;
-    buf[0] = 0xFF;
-    buf[1] = 0xD8;
-    n = 2 + fread(buf + 2, 1, buf_len - 2, f);
-    if (n == buf_len && getc(f) != EOF)
-        return VVS_ERR_CAPACITY; /* the file is larger than file_buf */
+    uint8_t head[3];
+    size_t got = fread(head, 1, sizeof head, f);
     if (ferror(f))
         return VVS_ERR_IO;
-    tj = tjInitDecompress();
-    if (!tj)
-        return VVS_ERR_CAPACITY;
-    ok = tjDecompressHeader3(tj, buf, (unsigned long)n, &w, &h, &sub, &cs) == 0 && w > 0 &&
-         h > 0 && w <= MAX_SIDE && h <= MAX_SIDE;
-    if (ok) {
-        *width = w;
-        *height = h;
-        if (out && out->data) {
-            if (out->width != w || out->height != h || out->stride < w) {
-                tjDestroy(tj);
-                return VVS_ERR_CAPACITY;
-            }
-            ok = tjDecompress2(tj, buf, (unsigned long)n, out->data, w, out->stride, h, TJPF_GRAY,
-                               0) == 0;
-        }
+    if (vvs_imgfile_sniff(head, got) == VVS_IMGFILE_JPEG) {
+        if (!vvs_imgfile_format_readable(VVS_IMGFILE_JPEG) || !file_buf || buf_len < got)
+            return VVS_ERR_UNSUPPORTED;
+        memcpy(file_buf, head, got);
+        *n = got + fread(file_buf + got, 1, buf_len - got, f);
+        if (*n == buf_len && getc(f) != EOF)
+            return VVS_ERR_CAPACITY; /* the file is larger than file_buf */
+        *bytes = file_buf;
+        return ferror(f) ? VVS_ERR_IO : VVS_OK;
     }
-    tjDestroy(tj);
-    return ok ? VVS_OK : VVS_ERR_PARSE;
+    if (fseek(f, 0, SEEK_SET) != 0 || vvs_textfile_read_stream(f, owned, n, NULL) != VVS_OK)
+        return ferror(f) ? VVS_ERR_IO : VVS_ERR_PARSE;
+    *bytes = (const uint8_t *)*owned;
+    return VVS_OK;
 }
-#endif
+
+/* Decode with the host layer's decoder: the size first (a file it refuses
+ * is malformed for this port), then, when out has memory, the pixels. */
+static vvs_err decode(const uint8_t *b, size_t n, const vvs_image_mut *out, int32_t *width,
+                      int32_t *height)
+{
+    vvs_err err = vvs_imgfile_decode_into(b, n, NULL, width, height, NULL);
+    if (err != VVS_OK)
+        return err == VVS_ERR_UNSUPPORTED ? err : VVS_ERR_PARSE;
+    if (!out || !out->data)
+        return VVS_OK;
+    if (out->width != *width || out->height != *height || out->stride < *width)
+        return VVS_ERR_CAPACITY;
+    err = vvs_imgfile_decode_into(b, n, out, width, height, NULL);
+    return err == VVS_OK || err == VVS_ERR_UNSUPPORTED ? err : VVS_ERR_PARSE;
+}
 
 vvs_err vvs_file_read_grey(const char *path, uint8_t *file_buf, size_t file_buf_len,
                            const vvs_image_mut *out, int32_t *width, int32_t *height)
 {
     FILE *f;
-    int m0, m1;
+    const uint8_t *bytes = NULL;
+    char *owned = NULL;
+    size_t n = 0;
     vvs_err err;
     int32_t w = 0, h = 0;
     if (!path || !width || !height)
@@ -169,24 +76,11 @@ vvs_err vvs_file_read_grey(const char *path, uint8_t *file_buf, size_t file_buf_
     f = fopen(path, "rb");
     if (!f)
         return errno == ENOENT || errno == ENOTDIR ? VVS_ERR_NOT_FOUND : VVS_ERR_IO;
-    m0 = getc(f);
-    m1 = getc(f);
-    if (m0 == 'P' && (m1 == '5' || m1 == '2')) {
-        err = read_pgm(f, m1 == '2', out, &w, &h);
-    } else if (m0 == 0xFF && m1 == 0xD8) {
-#ifdef VVS_WITH_TURBOJPEG
-        err = read_jpeg(f, file_buf, file_buf_len, out, &w, &h);
-#else
-        (void)file_buf;
-        (void)file_buf_len;
-        err = VVS_ERR_UNSUPPORTED;
-#endif
-    } else {
-        err = ferror(f) ? VVS_ERR_IO : m1 == EOF ? VVS_ERR_PARSE : VVS_ERR_UNSUPPORTED;
-    }
-    if (err == VVS_ERR_PARSE && ferror(f))
-        err = VVS_ERR_IO;
+    err = read_all(f, file_buf, file_buf_len, &bytes, &n, &owned);
     fclose(f);
+    if (err == VVS_OK)
+        err = decode(bytes, n, out, &w, &h);
+    free(owned);
     if (err == VVS_OK) {
         *width = w;
         *height = h;

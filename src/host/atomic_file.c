@@ -1,7 +1,7 @@
 /* atomic_file.c - temporary file + fsync + rename (POSIX), or write-through
  * for what a rename would destroy (devices, FIFOs, standard output). */
 #define _POSIX_C_SOURCE 200809L
-#include "atomic_file.h"
+#include "vvs/host/atomic_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 /* af->target := a link's contents, relative to the directory holding it. */
-static int follow(atomic_file *af, const char *link, size_t n)
+static int follow(vvs_atomic_file *af, const char *link, size_t n)
 {
     const char *slash = strrchr(af->target, '/');
     size_t keep = link[0] == '/' || !slash ? 0 : (size_t)(slash - af->target) + 1;
@@ -21,9 +21,9 @@ static int follow(atomic_file *af, const char *link, size_t n)
     return 0;
 }
 
-static vvs_err lost(const atomic_file *af, diag *d)
+static vvs_err lost(const vvs_atomic_file *af, vvs_diag *d)
 {
-    diag_set(d, 0, "%s: its symbolic links do not lead to a file that can be replaced", af->path);
+    vvs_diag_set(d, 0, "%s: its symbolic links do not lead to a file that can be replaced", af->path);
     return VVS_ERR_IO;
 }
 
@@ -31,12 +31,12 @@ static vvs_err lost(const atomic_file *af, diag *d)
  * (want), or to where a dangling link leads (want NULL).  A link whose
  * contents are not a path (/proc/PID/fd/N to a pipe) or a chain that
  * changes meanwhile ends elsewhere: an error. */
-static vvs_err resolve(atomic_file *af, const struct stat *want, diag *d)
+static vvs_err resolve(vvs_atomic_file *af, const struct stat *want, vvs_diag *d)
 {
-    char link[ATOMIC_PATH_MAX];
+    char link[VVS_ATOMIC_PATH_MAX];
     struct stat st;
     int hop;
-    for (hop = 0; hop <= ATOMIC_MAX_LINKS; hop++) {
+    for (hop = 0; hop <= VVS_ATOMIC_MAX_LINKS; hop++) {
         ssize_t n;
         if (lstat(af->target, &st) != 0)
             return !want && errno == ENOENT ? VVS_OK : lost(af, d);
@@ -50,19 +50,19 @@ static vvs_err resolve(atomic_file *af, const struct stat *want, diag *d)
     return lost(af, d);
 }
 
-static vvs_err wrap(atomic_file *af, int fd, diag *d)
+static vvs_err wrap(vvs_atomic_file *af, int fd, vvs_diag *d)
 {
     af->f = fdopen(fd, "w");
     if (af->f)
         return VVS_OK;
-    diag_set(d, 0, "%s: %s", af->path, strerror(errno));
+    vvs_diag_set(d, 0, "%s: %s", af->path, strerror(errno));
     close(fd);
-    atomic_abort(af);
+    vvs_atomic_abort(af);
     return VVS_ERR_IO;
 }
 
 /* A temporary file next to af->target, with old's permission bits if given. */
-static vvs_err open_replace(atomic_file *af, const struct stat *old, diag *d)
+static vvs_err open_replace(vvs_atomic_file *af, const struct stat *old, vvs_diag *d)
 {
     int fd = -1;
     unsigned attempt;
@@ -75,15 +75,15 @@ static vvs_err open_replace(atomic_file *af, const struct stat *old, diag *d)
             break;
     }
     if (fd < 0) {
-        diag_set(d, 0, "%s: cannot create temporary file: %s", af->path, strerror(errno));
+        vvs_diag_set(d, 0, "%s: cannot create temporary file: %s", af->path, strerror(errno));
         af->tmp[0] = '\0';
         return VVS_ERR_IO;
     }
-    af->kind = ATOMIC_REPLACE;
+    af->kind = VVS_ATOMIC_REPLACE;
     if (old && fchmod(fd, old->st_mode & 0777) != 0) {
-        diag_set(d, 0, "%s: cannot set the mode: %s", af->path, strerror(errno));
+        vvs_diag_set(d, 0, "%s: cannot set the mode: %s", af->path, strerror(errno));
         close(fd);
-        atomic_abort(af);
+        vvs_atomic_abort(af);
         return VVS_ERR_IO;
     }
     return wrap(af, fd, d);
@@ -97,52 +97,52 @@ static int is_through(mode_t m)
 /* Open the device or FIFO that stat(2) found at af->path (a FIFO waits for
  * a reader); refuse what was swapped for a file in between.  Opened by the
  * path as given: /dev/tty and /dev/stdout open what they stand for. */
-static vvs_err open_through(atomic_file *af, const struct stat *st, diag *d)
+static vvs_err open_through(vvs_atomic_file *af, const struct stat *st, vvs_diag *d)
 {
     struct stat now;
     int fd = open(af->path, O_WRONLY | O_NOCTTY);
     if (fd < 0) {
-        diag_set(d, 0, "%s: %s", af->path, strerror(errno));
+        vvs_diag_set(d, 0, "%s: %s", af->path, strerror(errno));
         return VVS_ERR_IO;
     }
     if (fstat(fd, &now) != 0 || (now.st_mode & S_IFMT) != (st->st_mode & S_IFMT)) {
-        diag_set(d, 0, "%s: changed while being opened", af->path);
+        vvs_diag_set(d, 0, "%s: changed while being opened", af->path);
         close(fd);
         return VVS_ERR_IO;
     }
-    af->kind = ATOMIC_THROUGH;
+    af->kind = VVS_ATOMIC_THROUGH;
     return wrap(af, fd, d);
 }
 
-static vvs_err refuse(const atomic_file *af, mode_t m, diag *d)
+static vvs_err refuse(const vvs_atomic_file *af, mode_t m, vvs_diag *d)
 {
-    diag_set(d, 0, "%s: is a %s, not a file to write", af->path,
+    vvs_diag_set(d, 0, "%s: is a %s, not a file to write", af->path,
              S_ISDIR(m) ? "directory" : S_ISSOCK(m) ? "socket" : "special file");
     return VVS_ERR_IO;
 }
 
-vvs_err atomic_open(atomic_file *af, const char *path, diag *d)
+vvs_err vvs_atomic_open(vvs_atomic_file *af, const char *path, vvs_diag *d)
 {
     struct stat st;
     int exists;
     vvs_err e;
     size_t len = strlen(path);
     af->f = NULL;
-    af->kind = ATOMIC_REPLACE;
+    af->kind = VVS_ATOMIC_REPLACE;
     af->path[0] = af->target[0] = af->tmp[0] = '\0';
     if (len == 0 || len >= sizeof af->path) {
-        diag_set(d, 0, "%s: output path empty or too long", len ? "(path)" : "(empty)");
+        vvs_diag_set(d, 0, "%s: output path empty or too long", len ? "(path)" : "(empty)");
         return VVS_ERR_INVALID;
     }
     memcpy(af->path, path, len + 1);
     if (strcmp(path, "-") == 0) {
-        af->kind = ATOMIC_STDOUT;
+        af->kind = VVS_ATOMIC_STDOUT;
         af->f = stdout;
         return VVS_OK;
     }
     exists = stat(path, &st) == 0;
     if (!exists && errno != ENOENT) {
-        diag_set(d, 0, "%s: %s", path, strerror(errno));
+        vvs_diag_set(d, 0, "%s: %s", path, strerror(errno));
         return VVS_ERR_IO;
     }
     if (exists && is_through(st.st_mode))
@@ -157,16 +157,16 @@ vvs_err atomic_open(atomic_file *af, const char *path, diag *d)
 
 /* fsync, where the file has something to sync: a device or FIFO may say it
  * does not support it. */
-static int synced(const atomic_file *af)
+static int synced(const vvs_atomic_file *af)
 {
     if (fsync(fileno(af->f)) == 0)
         return 1;
-    return af->kind == ATOMIC_THROUGH && (errno == EINVAL || errno == EROFS || errno == ENOTSUP);
+    return af->kind == VVS_ATOMIC_THROUGH && (errno == EINVAL || errno == EROFS || errno == ENOTSUP);
 }
 
 /* Flush, sync and close af->f (NULL afterwards); 0 when all went well, else
  * the errno of the first failure. */
-static int finish(atomic_file *af)
+static int finish(vvs_atomic_file *af)
 {
     int err = 0;
     if (ferror(af->f) || fflush(af->f) != 0 || !synced(af))
@@ -177,42 +177,42 @@ static int finish(atomic_file *af)
     return err;
 }
 
-static vvs_err commit_stdout(atomic_file *af, diag *d)
+static vvs_err commit_stdout(vvs_atomic_file *af, vvs_diag *d)
 {
     int bad = ferror(af->f) || fflush(af->f) != 0;
     af->f = NULL;
     if (!bad)
         return VVS_OK;
-    diag_set(d, 0, "standard output: write failed: %s", strerror(errno));
+    vvs_diag_set(d, 0, "standard output: write failed: %s", strerror(errno));
     return VVS_ERR_IO;
 }
 
-vvs_err atomic_commit(atomic_file *af, diag *d)
+vvs_err vvs_atomic_commit(vvs_atomic_file *af, vvs_diag *d)
 {
     int err;
     if (!af->f)
         return VVS_ERR_INVALID;
-    if (af->kind == ATOMIC_STDOUT)
+    if (af->kind == VVS_ATOMIC_STDOUT)
         return commit_stdout(af, d);
     if ((err = finish(af)) != 0) {
-        diag_set(d, 0, "%s: write failed: %s", af->path, strerror(err));
-        atomic_abort(af);
+        vvs_diag_set(d, 0, "%s: write failed: %s", af->path, strerror(err));
+        vvs_atomic_abort(af);
         return VVS_ERR_IO;
     }
-    if (af->kind == ATOMIC_THROUGH)
+    if (af->kind == VVS_ATOMIC_THROUGH)
         return VVS_OK;
     if (rename(af->tmp, af->target) != 0) {
-        diag_set(d, 0, "%s: cannot replace: %s", af->path, strerror(errno));
-        atomic_abort(af);
+        vvs_diag_set(d, 0, "%s: cannot replace: %s", af->path, strerror(errno));
+        vvs_atomic_abort(af);
         return VVS_ERR_IO;
     }
     af->tmp[0] = '\0';
     return VVS_OK;
 }
 
-void atomic_abort(atomic_file *af)
+void vvs_atomic_abort(vvs_atomic_file *af)
 {
-    if (af->f && af->kind != ATOMIC_STDOUT)
+    if (af->f && af->kind != VVS_ATOMIC_STDOUT)
         fclose(af->f);
     af->f = NULL;
     if (af->tmp[0]) {

@@ -7,15 +7,15 @@
  * the YAML subset FileStorage writes, not all of YAML: anchors, block
  * scalars and multi-line quoted strings are not needed for camera files.
  */
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic_file.h"
-#include "numparse.h"
-#include "textfile.h"
+#include "vvs/host/atomic_file.h"
+#include "vvs/host/numparse.h"
+#include "vvs/host/textfile.h"
 
 #define MAT_CAP 16 /* largest matrix read: 14 distortion terms, 9 params */
 
@@ -172,29 +172,29 @@ static const char *tdesc(ytype ty)
     }
 }
 
-static vvs_err unexpected(const ytok *t, const char *key, const char *want, diag *d)
+static vvs_err unexpected(const ytok *t, const char *key, const char *want, vvs_diag *d)
 {
     if (t->type == Y_BAD)
-        diag_set(d, t->line, "%s: %.*s", key, tlen(t), t->s);
+        vvs_diag_set(d, t->line, "%s: %.*s", key, tlen(t), t->s);
     else if (t->type == Y_END)
-        diag_set(d, t->line, "%s: expected %s, found the end of the entry", key, want);
+        vvs_diag_set(d, t->line, "%s: expected %s, found the end of the entry", key, want);
     else
-        diag_set(d, t->line, "%s: expected %s, found %s '%.*s'", key, want, tdesc(t->type),
+        vvs_diag_set(d, t->line, "%s: expected %s, found %s '%.*s'", key, want, tdesc(t->type),
                  tlen(t), t->s);
     return VVS_ERR_PARSE;
 }
 
-static vvs_err bad_number(const ytok *t, const char *key, num_status st, diag *d)
+static vvs_err bad_number(const ytok *t, const char *key, vvs_num_status st, vvs_diag *d)
 {
-    diag_set(d, t->line, "%s: %s '%.*s'", key,
-             st == NUM_NONFINITE ? "non-finite number" : "malformed number", tlen(t), t->s);
-    return st == NUM_NONFINITE ? VVS_ERR_NONFINITE : VVS_ERR_PARSE;
+    vvs_diag_set(d, t->line, "%s: %s '%.*s'", key,
+             st == VVS_NUM_NONFINITE ? "non-finite number" : "malformed number", tlen(t), t->s);
+    return st == VVS_NUM_NONFINITE ? VVS_ERR_NONFINITE : VVS_ERR_PARSE;
 }
 
 /* --- entry values ----------------------------------------------------- */
 
 /* One scalar, nothing else. */
-static vvs_err parse_scalar(ylex *x, const char *key, ytok *out, diag *d)
+static vvs_err parse_scalar(ylex *x, const char *key, ytok *out, vvs_diag *d)
 {
     ytok t;
     lex_next(x, out);
@@ -215,7 +215,7 @@ typedef struct matrix {
 
 /* A FileStorage matrix: [!!opencv-matrix] then rows, cols, [dt], data in
  * any order as a block or a flow mapping.  dt missing means d (ROS). */
-static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
+static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
 {
     ytok t;
     int flow = 0, have_rows = 0, have_cols = 0, have_dt = 0, have_data = 0;
@@ -223,7 +223,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
     lex_next(x, &t);
     if (t.type == Y_TAG) {
         if (!tok_eq(&t, "!!opencv-matrix")) {
-            diag_set(d, t.line, "%s: unsupported tag '%.*s' (expected !!opencv-matrix)", key,
+            vvs_diag_set(d, t.line, "%s: unsupported tag '%.*s' (expected !!opencv-matrix)", key,
                      tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
@@ -248,16 +248,16 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
         if (tok_eq(&k, "rows") || tok_eq(&k, "cols")) {
             long v = 0;
             int is_rows = tok_eq(&k, "rows");
-            num_status st;
+            vvs_num_status st;
             if ((is_rows && have_rows) || (!is_rows && have_cols)) {
-                diag_set(d, k.line, "%s: '%.*s' given twice", key, tlen(&k), k.s);
+                vvs_diag_set(d, k.line, "%s: '%.*s' given twice", key, tlen(&k), k.s);
                 return VVS_ERR_PARSE;
             }
             if (t.type != Y_SCALAR)
                 return unexpected(&t, key, "an integer", d);
-            st = num_parse_int(t.s, t.len, 0, 1000000, &v);
-            if (st != NUM_OK) {
-                diag_set(d, t.line, "%s: %.*s must be an integer in [0, 1000000], got '%.*s'",
+            st = vvs_num_parse_int(t.s, t.len, 0, 1000000, &v);
+            if (st != VVS_NUM_OK) {
+                vvs_diag_set(d, t.line, "%s: %.*s must be an integer in [0, 1000000], got '%.*s'",
                          key, tlen(&k), k.s, tlen(&t), t.s);
                 return VVS_ERR_PARSE;
             }
@@ -271,13 +271,13 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
             lex_next(x, &t);
         } else if (tok_eq(&k, "dt")) {
             if (have_dt) {
-                diag_set(d, k.line, "%s: 'dt' given twice", key);
+                vvs_diag_set(d, k.line, "%s: 'dt' given twice", key);
                 return VVS_ERR_PARSE;
             }
             if (t.type != Y_SCALAR)
                 return unexpected(&t, key, "a dt value (d or f)", d);
             if (!tok_eq(&t, "d") && !tok_eq(&t, "f")) {
-                diag_set(d, t.line, "%s: unsupported dt '%.*s' (camera matrices are d or f, "
+                vvs_diag_set(d, t.line, "%s: unsupported dt '%.*s' (camera matrices are d or f, "
                          "one channel)", key, tlen(&t), t.s);
                 return VVS_ERR_UNSUPPORTED;
             }
@@ -286,7 +286,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
         } else if (tok_eq(&k, "data")) {
             int32_t count = 0;
             if (have_data) {
-                diag_set(d, k.line, "%s: 'data' given twice", key);
+                vvs_diag_set(d, k.line, "%s: 'data' given twice", key);
                 return VVS_ERR_PARSE;
             }
             if (t.type != Y_LBRACK)
@@ -294,11 +294,11 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
             lex_next(x, &t);
             while (t.type != Y_RBRACK) {
                 double v = 0.0;
-                num_status st;
+                vvs_num_status st;
                 if (t.type != Y_SCALAR)
                     return unexpected(&t, key, "a number or ']'", d);
-                st = num_parse_double(t.s, t.len, &v);
-                if (st != NUM_OK)
+                st = vvs_num_parse_double(t.s, t.len, &v);
+                if (st != VVS_NUM_OK)
                     return bad_number(&t, key, st, d);
                 if (count < MAT_CAP)
                     m->v[count] = v;
@@ -314,7 +314,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
             have_data = 1;
             lex_next(x, &t);
         } else {
-            diag_set(d, k.line, "%s: unexpected key '%.*s' in a matrix (rows, cols, dt, data)",
+            vvs_diag_set(d, k.line, "%s: unexpected key '%.*s' in a matrix (rows, cols, dt, data)",
                      key, tlen(&k), k.s);
             return VVS_ERR_PARSE;
         }
@@ -329,14 +329,14 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, diag *d)
         return unexpected(&t, key, "the end of the entry", d);
     rc = VVS_OK;
     if (!have_rows || !have_cols || !have_data) {
-        diag_set(d, m->line, "%s: a matrix needs rows, cols and data", key);
+        vvs_diag_set(d, m->line, "%s: a matrix needs rows, cols and data", key);
         rc = VVS_ERR_PARSE;
     } else if ((long)m->n != m->rows * m->cols) {
-        diag_set(d, m->line, "%s: %ld x %ld matrix but %d data values", key, m->rows, m->cols,
+        vvs_diag_set(d, m->line, "%s: %ld x %ld matrix but %d data values", key, m->rows, m->cols,
                  (int)m->n);
         rc = VVS_ERR_PARSE;
     } else if (m->n > MAT_CAP) {
-        diag_set(d, m->line, "%s: %ld x %ld is too large for a camera parameter", key, m->rows,
+        vvs_diag_set(d, m->line, "%s: %ld x %ld is too large for a camera parameter", key, m->rows,
                  m->cols);
         rc = VVS_ERR_UNSUPPORTED;
     }
@@ -413,7 +413,7 @@ typedef struct doc {
     int32_t last_line;
 } doc;
 
-static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
+static vvs_err split_doc(const char *text, size_t len, doc *dc, vvs_diag *d)
 {
     const char *p = text, *end = text + len;
     int32_t line = 0;
@@ -425,14 +425,14 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
         const char *le = eol ? eol : end, *q;
         const char *msg = NULL;
         if (line == INT32_MAX) {
-            diag_set(d, line, "too many lines");
+            vvs_diag_set(d, line, "too many lines");
             return VVS_ERR_CAPACITY;
         }
         line++;
         for (q = p; q < le; q++) {
             unsigned char c = (unsigned char)*q;
             if ((c < ' ' && c != '\t' && c != '\r') || c == 0x7f) {
-                diag_set(d, line, "control character 0x%02x (not a text file?)", c);
+                vvs_diag_set(d, line, "control character 0x%02x (not a text file?)", c);
                 return VVS_ERR_PARSE;
             }
         }
@@ -440,7 +440,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
             goto next;
         }
         if (done) {
-            diag_set(d, line, "content after the end of the document ('...')");
+            vvs_diag_set(d, line, "content after the end of the document ('...')");
             return VVS_ERR_PARSE;
         }
         if (depth == 0 && p[0] != ' ' && p[0] != '\t') {
@@ -451,18 +451,18 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
             in_entry = 0;
             if (p[0] == '%') {
                 if (seen_content || seen_doc_start) {
-                    diag_set(d, line, "directive after the start of the document");
+                    vvs_diag_set(d, line, "directive after the start of the document");
                     return VVS_ERR_PARSE;
                 }
                 if (le - p < 5 || memcmp(p, "%YAML", 5) != 0) {
-                    diag_set(d, line, "unsupported directive (only %%YAML)");
+                    vvs_diag_set(d, line, "unsupported directive (only %%YAML)");
                     return VVS_ERR_UNSUPPORTED;
                 }
                 goto next;
             }
             if (le - p >= 3 && memcmp(p, "---", 3) == 0 && blank_or_comment(p + 3, le)) {
                 if (seen_content || seen_doc_start) {
-                    diag_set(d, line, "a second YAML document (only one is read)");
+                    vvs_diag_set(d, line, "a second YAML document (only one is read)");
                     return VVS_ERR_UNSUPPORTED;
                 }
                 seen_doc_start = 1;
@@ -473,7 +473,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
                 goto next;
             }
             if (p[0] == '-' && (le - p == 1 || is_ws(p[1]))) {
-                diag_set(d, line, "a camera file is a mapping of keys, not a list");
+                vvs_diag_set(d, line, "a camera file is a mapping of keys, not a list");
                 return VVS_ERR_PARSE;
             }
             {
@@ -486,7 +486,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
                 if (quoted) {
                     c = memchr(ks, p[0], (size_t)(le - ks));
                     if (!c || c + 1 >= le || c[1] != ':') {
-                        diag_set(d, line, "expected 'key: value'");
+                        vvs_diag_set(d, line, "expected 'key: value'");
                         return VVS_ERR_PARSE;
                     }
                     klen = (size_t)(c - ks);
@@ -495,7 +495,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
                     while (c < le && !(*c == ':' && (c + 1 == le || is_ws(c[1]))))
                         c++;
                     if (c >= le) {
-                        diag_set(d, line, "expected 'key: value'");
+                        vvs_diag_set(d, line, "expected 'key: value'");
                         return VVS_ERR_PARSE;
                     }
                     klen = (size_t)(c - ks);
@@ -508,7 +508,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
                 }
                 if (k < K_COUNT) {
                     if (dc->e[k].line) {
-                        diag_set(d, line, "duplicate key '%s' (first at line %d)", known_names[k],
+                        vvs_diag_set(d, line, "duplicate key '%s' (first at line %d)", known_names[k],
                                  (int)dc->e[k].line);
                         return VVS_ERR_PARSE;
                     }
@@ -521,19 +521,19 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
             }
         } else {
             if (!in_entry) {
-                diag_set(d, line, "indented line outside any key");
+                vvs_diag_set(d, line, "indented line outside any key");
                 return VVS_ERR_PARSE;
             }
             for (q = p; q < le && (*q == ' ' || *q == '\t'); q++) {
                 if (*q == '\t' && depth == 0) {
-                    diag_set(d, line, "tab in indentation (YAML allows spaces only)");
+                    vvs_diag_set(d, line, "tab in indentation (YAML allows spaces only)");
                     return VVS_ERR_PARSE;
                 }
             }
             msg = scan_flow(p, le, &depth);
         }
         if (msg) {
-            diag_set(d, line, "%s", msg);
+            vvs_diag_set(d, line, "%s", msg);
             return VVS_ERR_PARSE;
         }
         if (depth == 0)
@@ -544,7 +544,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, diag *d)
         p = eol ? eol + 1 : end;
     }
     if (depth > 0) {
-        diag_set(d, open_line, "'[' or '{' never closed");
+        vvs_diag_set(d, open_line, "'[' or '{' never closed");
         return VVS_ERR_PARSE;
     }
     dc->last_line = line > 0 ? line : 1;
@@ -570,7 +570,7 @@ static const char *const cv_dist_names[14] = {
     "k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"
 };
 
-static vvs_err read_int_key(const doc *dc, int k, long *out, diag *d)
+static vvs_err read_int_key(const doc *dc, int k, long *out, vvs_diag *d)
 {
     ylex x;
     ytok t;
@@ -579,15 +579,15 @@ static vvs_err read_int_key(const doc *dc, int k, long *out, diag *d)
     rc = parse_scalar(&x, known_names[k], &t, d);
     if (rc != VVS_OK)
         return rc;
-    if (num_parse_int(t.s, t.len, 1, CAMFILE_MAX_SIDE, out) != NUM_OK) {
-        diag_set(d, t.line, "%s: expected an integer in [1, %d], got '%.*s'", known_names[k],
-                 CAMFILE_MAX_SIDE, tlen(&t), t.s);
+    if (vvs_num_parse_int(t.s, t.len, 1, VVS_CAMFILE_MAX_SIDE, out) != VVS_NUM_OK) {
+        vvs_diag_set(d, t.line, "%s: expected an integer in [1, %d], got '%.*s'", known_names[k],
+                 VVS_CAMFILE_MAX_SIDE, tlen(&t), t.s);
         return VVS_ERR_PARSE;
     }
     return VVS_OK;
 }
 
-static vvs_err read_matrix_key(const doc *dc, int k, matrix *m, diag *d)
+static vvs_err read_matrix_key(const doc *dc, int k, matrix *m, vvs_diag *d)
 {
     ylex x;
     memset(m, 0, sizeof *m);
@@ -601,7 +601,7 @@ static int is_vector(const matrix *m)
     return m->rows == 1 || m->cols == 1;
 }
 
-vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, diag *d)
+vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, vvs_diag *d)
 {
     doc dc;
     vvs_camera c;
@@ -612,7 +612,7 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     vvs_model model = VVS_MODEL_BROWN;
     vvs_err rc;
 
-    diag_clear(d);
+    vvs_diag_clear(d);
     memset(&dc, 0, sizeof dc);
     memset(p, 0, sizeof p);
     rc = split_doc(text, len, &dc, d);
@@ -624,19 +624,19 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     if (dc.e[K_HEIGHT].line && (rc = read_int_key(&dc, K_HEIGHT, &h, d)) != VVS_OK)
         return rc;
     if ((w == 0) != (h == 0)) {
-        diag_set(d, dc.e[w ? K_WIDTH : K_HEIGHT].line, "image_width and image_height go together");
+        vvs_diag_set(d, dc.e[w ? K_WIDTH : K_HEIGHT].line, "image_width and image_height go together");
         return VVS_ERR_PARSE;
     }
     if (dc.e[K_AVG].line) {
         ylex x;
         ytok t;
-        num_status st;
+        vvs_num_status st;
         lex_entry(&x, &dc.e[K_AVG]);
         rc = parse_scalar(&x, known_names[K_AVG], &t, d);
         if (rc != VVS_OK)
             return rc;
-        st = num_parse_double(t.s, t.len, &avg);
-        if (st != NUM_OK)
+        st = vvs_num_parse_double(t.s, t.len, &avg);
+        if (st != VVS_NUM_OK)
             return bad_number(&t, known_names[K_AVG], st, d);
     }
     if (dc.e[K_DISTMODEL].line) {
@@ -648,7 +648,7 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
         if (rc != VVS_OK)
             return rc;
         if (!tok_eq(&t, "plumb_bob")) {
-            diag_set(d, t.line, "distortion_model '%.*s' is not supported (only plumb_bob)",
+            vvs_diag_set(d, t.line, "distortion_model '%.*s' is not supported (only plumb_bob)",
                      tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
@@ -665,7 +665,7 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
             if (tok_eq(&t, vvs_model_name((vvs_model)m)))
                 break;
         if (m == VVS_MODEL_COUNT) {
-            diag_set(d, t.line, "vvs_model: unknown model '%.*s' (perspective, radial, weng, brown)",
+            vvs_diag_set(d, t.line, "vvs_model: unknown model '%.*s' (perspective, radial, weng, brown)",
                      tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
@@ -674,27 +674,27 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     }
 
     if (!dc.e[K_CAMERA].line) {
-        diag_set(d, dc.last_line, "no camera_matrix");
+        vvs_diag_set(d, dc.last_line, "no camera_matrix");
         return VVS_ERR_PARSE;
     }
     rc = read_matrix_key(&dc, K_CAMERA, &K, d);
     if (rc != VVS_OK)
         return rc;
     if (K.rows != 3 || K.cols != 3) {
-        diag_set(d, K.line, "camera_matrix: must be 3 x 3, got %ld x %ld", K.rows, K.cols);
+        vvs_diag_set(d, K.line, "camera_matrix: must be 3 x 3, got %ld x %ld", K.rows, K.cols);
         return VVS_ERR_PARSE;
     }
     if (K.v[1] != 0.0) {
-        diag_set(d, K.line, "camera_matrix: skew %.17g is not supported (vvs models have none)",
+        vvs_diag_set(d, K.line, "camera_matrix: skew %.17g is not supported (vvs models have none)",
                  K.v[1]);
         return VVS_ERR_UNSUPPORTED;
     }
     if (K.v[3] != 0.0 || K.v[6] != 0.0 || K.v[7] != 0.0 || K.v[8] != 1.0) {
-        diag_set(d, K.line, "camera_matrix: expected [fx 0 cx; 0 fy cy; 0 0 1]");
+        vvs_diag_set(d, K.line, "camera_matrix: expected [fx 0 cx; 0 fy cy; 0 0 1]");
         return VVS_ERR_PARSE;
     }
     if (!(K.v[0] > 0.0) || !(K.v[4] > 0.0)) {
-        diag_set(d, K.line, "camera_matrix: fx and fy must be positive");
+        vvs_diag_set(d, K.line, "camera_matrix: fx and fy must be positive");
         return VVS_ERR_PARSE;
     }
     p[VVS_P_PX] = K.v[0];
@@ -708,13 +708,13 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
         if (rc != VVS_OK)
             return rc;
         if (!is_vector(&D) || (D.n != 4 && D.n != 5 && D.n != 8 && D.n != 12 && D.n != 14)) {
-            diag_set(d, D.line, "distortion_coefficients: expected a vector of 4, 5, 8, 12 or 14 "
+            vvs_diag_set(d, D.line, "distortion_coefficients: expected a vector of 4, 5, 8, 12 or 14 "
                      "entries, got %ld x %ld", D.rows, D.cols);
             return VVS_ERR_PARSE;
         }
         for (i = 5; i < D.n; i++) {
             if (D.v[i] != 0.0) {
-                diag_set(d, D.line, "distortion_coefficients: %s = %.17g is not supported "
+                vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g is not supported "
                          "(vvs's brown model has k1 k2 p1 p2 k3 only; OpenCV's rational, "
                          "thin-prism and tilted terms must be zero)", cv_dist_names[i], D.v[i]);
                 return VVS_ERR_UNSUPPORTED;
@@ -725,26 +725,26 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     }
 
     if (dc.e[K_PARAMS].line && !have_model) {
-        diag_set(d, dc.e[K_PARAMS].line, "vvs_params without vvs_model");
+        vvs_diag_set(d, dc.e[K_PARAMS].line, "vvs_params without vvs_model");
         return VVS_ERR_PARSE;
     }
     np = vvs_model_nparams(model);
     if (have_model) {
         if (!dc.e[K_PARAMS].line) {
-            diag_set(d, dc.e[K_MODEL].line, "vvs_model without vvs_params");
+            vvs_diag_set(d, dc.e[K_MODEL].line, "vvs_model without vvs_params");
             return VVS_ERR_PARSE;
         }
         rc = read_matrix_key(&dc, K_PARAMS, &P, d);
         if (rc != VVS_OK)
             return rc;
         if (!is_vector(&P) || P.n != np) {
-            diag_set(d, P.line, "vvs_params: model %s has %d parameters, got %ld x %ld",
+            vvs_diag_set(d, P.line, "vvs_params: model %s has %d parameters, got %ld x %ld",
                      vvs_model_name(model), np, P.rows, P.cols);
             return VVS_ERR_PARSE;
         }
         for (i = 0; i < 4; i++) {
             if (!close_enough(P.v[i], p[i])) {
-                diag_set(d, P.line, "vvs_params: %s = %.17g disagrees with camera_matrix (%.17g)",
+                vvs_diag_set(d, P.line, "vvs_params: %s = %.17g disagrees with camera_matrix (%.17g)",
                          vvs_param_name(model, i), P.v[i], p[i]);
                 return VVS_ERR_PARSE;
             }
@@ -752,20 +752,20 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
         for (i = 0; i < 5 && i < D.n; i++) {
             double want = model == VVS_MODEL_BROWN ? P.v[4 + i] : 0.0;
             if (model != VVS_MODEL_BROWN && D.v[i] != 0.0) {
-                diag_set(d, D.line, "distortion_coefficients: %s = %.17g, but vvs_model %s keeps "
+                vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g, but vvs_model %s keeps "
                          "its distortion in vvs_params (OpenCV's fields must be zero)",
                          cv_dist_names[i], D.v[i], vvs_model_name(model));
                 return VVS_ERR_PARSE;
             }
             if (!close_enough(D.v[i], want)) {
-                diag_set(d, D.line, "distortion_coefficients: %s = %.17g disagrees with vvs_model "
+                vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g disagrees with vvs_model "
                          "%s / vvs_params (%.17g)", cv_dist_names[i], D.v[i],
                          vvs_model_name(model), want);
                 return VVS_ERR_PARSE;
             }
         }
         if (model == VVS_MODEL_BROWN && D.n == 4 && P.v[VVS_P_K3] != 0.0) {
-            diag_set(d, D.line, "distortion_coefficients: 4 entries but vvs_params has k3 = %.17g",
+            vvs_diag_set(d, D.line, "distortion_coefficients: 4 entries but vvs_params has k3 = %.17g",
                      P.v[VVS_P_K3]);
             return VVS_ERR_PARSE;
         }
@@ -781,15 +781,15 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     c.width = (int32_t)w;
     c.height = (int32_t)h;
     for (i = 0; i < np; i++) {
-        if (num_to_real(p[i], &c.p[i]) != NUM_OK) {
-            diag_set(d, dc.e[have_model ? K_PARAMS : K_CAMERA].line,
+        if (vvs_num_to_real(p[i], &c.p[i]) != VVS_NUM_OK) {
+            vvs_diag_set(d, dc.e[have_model ? K_PARAMS : K_CAMERA].line,
                      "%s = %.17g does not fit this build's real type", vvs_param_name(model, i), p[i]);
             return VVS_ERR_NONFINITE;
         }
     }
     rc = vvs_camera_check(&c);
     if (rc != VVS_OK) {
-        diag_set(d, dc.e[K_CAMERA].line, "camera refused: %s", vvs_strerror(rc));
+        vvs_diag_set(d, dc.e[K_CAMERA].line, "camera refused: %s", vvs_strerror(rc));
         return rc;
     }
     *cam = c;
@@ -798,14 +798,14 @@ vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg
     return VVS_OK;
 }
 
-vvs_err camfile_read(const char *path, vvs_camera *cam, double *avg_err, diag *d)
+vvs_err vvs_camfile_read(const char *path, vvs_camera *cam, double *avg_err, vvs_diag *d)
 {
     char *text = NULL;
     size_t len = 0;
-    vvs_err rc = textfile_read(path, &text, &len, d);
+    vvs_err rc = vvs_textfile_read(path, &text, &len, d);
     if (rc != VVS_OK)
         return rc;
-    rc = camfile_parse(text, len, cam, avg_err, d);
+    rc = vvs_camfile_parse(text, len, cam, avg_err, d);
     free(text);
     return rc;
 }
@@ -828,12 +828,12 @@ static void write_matrix(FILE *f, const char *key, int rows, int cols, const dou
     fputs(" ]\n", f);
 }
 
-vvs_err camfile_write(FILE *f, const vvs_camera *cam, double avg_err)
+vvs_err vvs_camfile_write(FILE *f, const vvs_camera *cam, double avg_err)
 {
     double K[9], D[5], P[VVS_CAM_MAX_PARAMS];
     int i, np;
     if (vvs_camera_check(cam) != VVS_OK || cam->width < 0 || cam->height < 0 ||
-        cam->width > CAMFILE_MAX_SIDE || cam->height > CAMFILE_MAX_SIDE ||
+        cam->width > VVS_CAMFILE_MAX_SIDE || cam->height > VVS_CAMFILE_MAX_SIDE ||
         (cam->width == 0) != (cam->height == 0))
         return VVS_ERR_INVALID;
     np = vvs_model_nparams(cam->model);
@@ -881,23 +881,23 @@ vvs_err camfile_write(FILE *f, const vvs_camera *cam, double avg_err)
     return ferror(f) ? VVS_ERR_IO : VVS_OK;
 }
 
-vvs_err camfile_write_file(const char *path, const vvs_camera *cam, double avg_err, diag *d)
+vvs_err vvs_camfile_write_file(const char *path, const vvs_camera *cam, double avg_err, vvs_diag *d)
 {
-    atomic_file af;
+    vvs_atomic_file af;
     vvs_err rc;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (vvs_camera_check(cam) != VVS_OK) {
-        diag_set(d, 0, "%s: refusing to write an invalid camera", path);
+        vvs_diag_set(d, 0, "%s: refusing to write an invalid camera", path);
         return VVS_ERR_INVALID;
     }
-    rc = atomic_open(&af, path, d);
+    rc = vvs_atomic_open(&af, path, d);
     if (rc != VVS_OK)
         return rc;
-    rc = camfile_write(af.f, cam, avg_err);
+    rc = vvs_camfile_write(af.f, cam, avg_err);
     if (rc != VVS_OK) {
-        diag_set(d, 0, "%s: %s", path, rc == VVS_ERR_INVALID ? "invalid camera" : "write failed");
-        atomic_abort(&af);
+        vvs_diag_set(d, 0, "%s: %s", path, rc == VVS_ERR_INVALID ? "invalid camera" : "write failed");
+        vvs_atomic_abort(&af);
         return rc;
     }
-    return atomic_commit(&af, d);
+    return vvs_atomic_commit(&af, d);
 }

@@ -1,11 +1,11 @@
 /* diag.c - filling a diagnostic. */
-#include "diag.h"
+#include "vvs/host/diag.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
-void diag_clear(diag *d)
+void vvs_diag_clear(vvs_diag *d)
 {
     if (d) {
         d->line = 0;
@@ -13,7 +13,7 @@ void diag_clear(diag *d)
     }
 }
 
-void diag_set(diag *d, int32_t line, const char *fmt, ...)
+void vvs_diag_set(vvs_diag *d, int32_t line, const char *fmt, ...)
 {
     va_list ap;
     int n;

@@ -1,17 +1,17 @@
 /* json.c - streaming JSON output. */
-#include "json.h"
+#include "vvs/host/json.h"
 
 #include <math.h>
 #include <string.h>
 
-void json_init(json_writer *w, FILE *f, int pretty)
+void vvs_json_init(vvs_json_writer *w, FILE *f, int pretty)
 {
     memset(w, 0, sizeof *w);
     w->f = f;
     w->pretty = pretty;
 }
 
-static void newline(json_writer *w)
+static void newline(vvs_json_writer *w)
 {
     int i;
     if (!w->pretty)
@@ -26,7 +26,7 @@ static void newline(json_writer *w)
 }
 
 /* Separator and checks before any value. */
-static int before_value(json_writer *w)
+static int before_value(vvs_json_writer *w)
 {
     if (w->err || w->done) {
         w->err = 1;
@@ -48,7 +48,7 @@ static int before_value(json_writer *w)
     return 1;
 }
 
-static void after_value(json_writer *w)
+static void after_value(vvs_json_writer *w)
 {
     if (w->depth == 0)
         w->done = 1;
@@ -78,7 +78,7 @@ static int utf8_len(const unsigned char *p)
     return n;
 }
 
-static void put_string(json_writer *w, const char *s)
+static void put_string(vvs_json_writer *w, const char *s)
 {
     const unsigned char *p = (const unsigned char *)s;
     fputc('"', w->f);
@@ -112,11 +112,11 @@ static void put_string(json_writer *w, const char *s)
     fputc('"', w->f);
 }
 
-static void open_level(json_writer *w, char kind, char flat)
+static void open_level(vvs_json_writer *w, char kind, char flat)
 {
     if (!before_value(w))
         return;
-    if (w->depth >= JSON_MAX_DEPTH) {
+    if (w->depth >= VVS_JSON_MAX_DEPTH) {
         w->err = 1;
         return;
     }
@@ -127,7 +127,7 @@ static void open_level(json_writer *w, char kind, char flat)
     w->depth++;
 }
 
-static void close_level(json_writer *w, char kind)
+static void close_level(vvs_json_writer *w, char kind)
 {
     int had;
     if (w->err || w->depth == 0 || w->kind[w->depth - 1] != kind || w->key_pending) {
@@ -144,32 +144,32 @@ static void close_level(json_writer *w, char kind)
     after_value(w);
 }
 
-void json_obj_begin(json_writer *w)
+void vvs_json_obj_begin(vvs_json_writer *w)
 {
     open_level(w, '{', 0);
 }
 
-void json_obj_end(json_writer *w)
+void vvs_json_obj_end(vvs_json_writer *w)
 {
     close_level(w, '{');
 }
 
-void json_arr_begin(json_writer *w)
+void vvs_json_arr_begin(vvs_json_writer *w)
 {
     open_level(w, '[', 0);
 }
 
-void json_arr_begin_flat(json_writer *w)
+void vvs_json_arr_begin_flat(vvs_json_writer *w)
 {
     open_level(w, '[', 1);
 }
 
-void json_arr_end(json_writer *w)
+void vvs_json_arr_end(vvs_json_writer *w)
 {
     close_level(w, '[');
 }
 
-void json_key(json_writer *w, const char *key)
+void vvs_json_key(vvs_json_writer *w, const char *key)
 {
     if (w->err || w->depth == 0 || w->kind[w->depth - 1] != '{' || w->key_pending || !key) {
         w->err = 1;
@@ -183,10 +183,10 @@ void json_key(json_writer *w, const char *key)
     w->key_pending = 1;
 }
 
-void json_str(json_writer *w, const char *s)
+void vvs_json_str(vvs_json_writer *w, const char *s)
 {
     if (!s) {
-        json_null(w);
+        vvs_json_null(w);
         return;
     }
     if (!before_value(w))
@@ -195,7 +195,7 @@ void json_str(json_writer *w, const char *s)
     after_value(w);
 }
 
-void json_num(json_writer *w, double v)
+void vvs_json_num(vvs_json_writer *w, double v)
 {
     if (!before_value(w))
         return;
@@ -206,7 +206,7 @@ void json_num(json_writer *w, double v)
     after_value(w);
 }
 
-void json_int(json_writer *w, long v)
+void vvs_json_int(vvs_json_writer *w, long v)
 {
     if (!before_value(w))
         return;
@@ -214,7 +214,7 @@ void json_int(json_writer *w, long v)
     after_value(w);
 }
 
-void json_bool(json_writer *w, int v)
+void vvs_json_bool(vvs_json_writer *w, int v)
 {
     if (!before_value(w))
         return;
@@ -222,7 +222,7 @@ void json_bool(json_writer *w, int v)
     after_value(w);
 }
 
-void json_null(json_writer *w)
+void vvs_json_null(vvs_json_writer *w)
 {
     if (!before_value(w))
         return;
@@ -230,7 +230,7 @@ void json_null(json_writer *w)
     after_value(w);
 }
 
-vvs_err json_end(json_writer *w)
+vvs_err vvs_json_end(vvs_json_writer *w)
 {
     if (w->err || !w->done || w->depth != 0)
         return VVS_ERR_INVALID;

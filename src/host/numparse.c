@@ -1,5 +1,5 @@
 /* numparse.c - strict number tokens. */
-#include "numparse.h"
+#include "vvs/host/numparse.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -37,57 +37,57 @@ static int is_nonfinite_word(const char *t, size_t len)
     return ieq(t, len, "inf") || ieq(t, len, "infinity");
 }
 
-num_status num_parse_double(const char *tok, size_t len, double *out)
+vvs_num_status vvs_num_parse_double(const char *tok, size_t len, double *out)
 {
     char buf[NUM_TOK_MAX];
     char *end;
     size_t i;
     double v;
     if (len == 0)
-        return NUM_MALFORMED;
+        return VVS_NUM_MALFORMED;
     if (is_nonfinite_word(tok, len))
-        return NUM_NONFINITE;
+        return VVS_NUM_NONFINITE;
     if (len >= sizeof buf)
-        return NUM_MALFORMED;
+        return VVS_NUM_MALFORMED;
     for (i = 0; i < len; i++) {
         char c = tok[i];
         if (!((c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E'))
-            return NUM_MALFORMED;
+            return VVS_NUM_MALFORMED;
     }
     memcpy(buf, tok, len);
     buf[len] = '\0';
     errno = 0;
     v = strtod(buf, &end);
     if (end != buf + len)
-        return NUM_MALFORMED;
+        return VVS_NUM_MALFORMED;
     if (!isfinite(v))
-        return NUM_NONFINITE;
+        return VVS_NUM_NONFINITE;
     *out = v;
-    return NUM_OK;
+    return VVS_NUM_OK;
 }
 
-num_status num_to_real(double v, vvs_real *out)
+vvs_num_status vvs_num_to_real(double v, vvs_real *out)
 {
     if (!isfinite(v))
-        return NUM_NONFINITE;
+        return VVS_NUM_NONFINITE;
 #if VVS_REAL_IS_FLOAT
     if (fabs(v) > (double)FLT_MAX)
-        return NUM_NONFINITE;
+        return VVS_NUM_NONFINITE;
 #endif
     *out = (vvs_real)v;
-    return NUM_OK;
+    return VVS_NUM_OK;
 }
 
-num_status num_parse_real(const char *tok, size_t len, vvs_real *out)
+vvs_num_status vvs_num_parse_real(const char *tok, size_t len, vvs_real *out)
 {
     double v = 0.0;
-    num_status st = num_parse_double(tok, len, &v);
-    if (st != NUM_OK)
+    vvs_num_status st = vvs_num_parse_double(tok, len, &v);
+    if (st != VVS_NUM_OK)
         return st;
-    return num_to_real(v, out);
+    return vvs_num_to_real(v, out);
 }
 
-num_status num_parse_int(const char *tok, size_t len, long lo, long hi, long *out)
+vvs_num_status vvs_num_parse_int(const char *tok, size_t len, long lo, long hi, long *out)
 {
     size_t i = 0;
     long v = 0;
@@ -97,20 +97,20 @@ num_status num_parse_int(const char *tok, size_t len, long lo, long hi, long *ou
         i = 1;
     }
     if (i == len)
-        return NUM_MALFORMED;
+        return VVS_NUM_MALFORMED;
     for (; i < len; i++) {
         int dgt;
         if (tok[i] < '0' || tok[i] > '9')
-            return NUM_MALFORMED;
+            return VVS_NUM_MALFORMED;
         dgt = tok[i] - '0';
         if (v > (LONG_MAX - dgt) / 10) /* would overflow: certainly out of range */
-            return NUM_RANGE;
+            return VVS_NUM_RANGE;
         v = v * 10 + dgt;
     }
     if (neg)
         v = -v;
     if (v < lo || v > hi)
-        return NUM_RANGE;
+        return VVS_NUM_RANGE;
     *out = v;
-    return NUM_OK;
+    return VVS_NUM_OK;
 }

@@ -1,13 +1,13 @@
 /* pts.c - the .pts correspondence format: parse, build, write. */
-#include "pts.h"
+#include "vvs/host/pts.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic_file.h"
-#include "numparse.h"
-#include "textfile.h"
+#include "vvs/host/atomic_file.h"
+#include "vvs/host/numparse.h"
+#include "vvs/host/textfile.h"
 
 #define PTS_MAX_TOK 8 /* tokens kept per line; more are counted, not stored */
 
@@ -16,7 +16,7 @@ typedef struct tok {
     size_t len;
 } tok;
 
-void pts_init(pts_set *s, vvs_point *storage, int32_t cap)
+void vvs_pts_init(vvs_pts_set *s, vvs_point *storage, int32_t cap)
 {
     memset(s, 0, sizeof *s);
     s->pts = storage;
@@ -57,21 +57,21 @@ static int split(const char *line, size_t len, tok *t)
     return n;
 }
 
-static const char *num_msg(num_status st)
+static const char *num_msg(vvs_num_status st)
 {
-    return st == NUM_NONFINITE ? "non-finite number" : "malformed number";
+    return st == VVS_NUM_NONFINITE ? "non-finite number" : "malformed number";
 }
 
-static vvs_err num_err(num_status st)
+static vvs_err num_err(vvs_num_status st)
 {
-    return st == NUM_NONFINITE ? VVS_ERR_NONFINITE : VVS_ERR_PARSE;
+    return st == VVS_NUM_NONFINITE ? VVS_ERR_NONFINITE : VVS_ERR_PARSE;
 }
 
-/* A valid view name: 1..PTS_NAME_MAX-1 bytes, printable, no space, no '#'. */
+/* A valid view name: 1..VVS_PTS_NAME_MAX-1 bytes, printable, no space, no '#'. */
 static int name_ok(const char *s, size_t len)
 {
     size_t i;
-    if (len == 0 || len >= PTS_NAME_MAX)
+    if (len == 0 || len >= VVS_PTS_NAME_MAX)
         return 0;
     for (i = 0; i < len; i++) {
         unsigned char c = (unsigned char)s[i];
@@ -81,7 +81,7 @@ static int name_ok(const char *s, size_t len)
     return 1;
 }
 
-static const pts_view *find_n(const pts_set *s, const char *name, size_t len)
+static const vvs_pts_view *find_n(const vvs_pts_set *s, const char *name, size_t len)
 {
     int32_t i;
     for (i = 0; i < s->nviews; i++)
@@ -90,33 +90,33 @@ static const pts_view *find_n(const pts_set *s, const char *name, size_t len)
     return NULL;
 }
 
-const pts_view *pts_find(const pts_set *s, const char *name)
+const vvs_pts_view *vvs_pts_find(const vvs_pts_set *s, const char *name)
 {
     return find_n(s, name, strlen(name));
 }
 
-/* Open a new view (checks shared by the parser and pts_add_view). */
-static vvs_err open_view(pts_set *s, const char *name, size_t len, int32_t line, diag *d)
+/* Open a new view (checks shared by the parser and vvs_pts_add_view). */
+static vvs_err open_view(vvs_pts_set *s, const char *name, size_t len, int32_t line, vvs_diag *d)
 {
-    const pts_view *dup;
-    pts_view *v;
+    const vvs_pts_view *dup;
+    vvs_pts_view *v;
     if (!name_ok(name, len)) {
-        if (len >= PTS_NAME_MAX)
-            diag_set(d, line, "view name longer than %d bytes", PTS_NAME_MAX - 1);
+        if (len >= VVS_PTS_NAME_MAX)
+            vvs_diag_set(d, line, "view name longer than %d bytes", VVS_PTS_NAME_MAX - 1);
         else
-            diag_set(d, line, "invalid view name (needs 1+ printable characters, no spaces or '#')");
+            vvs_diag_set(d, line, "invalid view name (needs 1+ printable characters, no spaces or '#')");
         return VVS_ERR_PARSE;
     }
     dup = find_n(s, name, len);
     if (dup) {
         if (dup->line > 0)
-            diag_set(d, line, "duplicate view name '%s' (first at line %d)", dup->name, (int)dup->line);
+            vvs_diag_set(d, line, "duplicate view name '%s' (first at line %d)", dup->name, (int)dup->line);
         else
-            diag_set(d, line, "duplicate view name '%s'", dup->name);
+            vvs_diag_set(d, line, "duplicate view name '%s'", dup->name);
         return VVS_ERR_PARSE;
     }
     if (s->nviews >= VVS_MAX_VIEWS) {
-        diag_set(d, line, "more than %d views (VVS_MAX_VIEWS of this build)", VVS_MAX_VIEWS);
+        vvs_diag_set(d, line, "more than %d views (VVS_MAX_VIEWS of this build)", VVS_MAX_VIEWS);
         return VVS_ERR_CAPACITY;
     }
     v = &s->views[s->nviews++];
@@ -129,16 +129,16 @@ static vvs_err open_view(pts_set *s, const char *name, size_t len, int32_t line,
 }
 
 /* Append one point to the last view. */
-static vvs_err add_point(pts_set *s, const vvs_point *p, int32_t line, diag *d)
+static vvs_err add_point(vvs_pts_set *s, const vvs_point *p, int32_t line, vvs_diag *d)
 {
-    pts_view *v = &s->views[s->nviews - 1];
+    vvs_pts_view *v = &s->views[s->nviews - 1];
     if (v->n >= VVS_MAX_POINTS) {
-        diag_set(d, line, "view '%s' has more than %d points (VVS_MAX_POINTS of this build)",
+        vvs_diag_set(d, line, "view '%s' has more than %d points (VVS_MAX_POINTS of this build)",
                  v->name, VVS_MAX_POINTS);
         return VVS_ERR_CAPACITY;
     }
     if (s->npts >= s->cap) {
-        diag_set(d, line, "more than %d points in all (the reader's storage)", (int)s->cap);
+        vvs_diag_set(d, line, "more than %d points in all (the reader's storage)", (int)s->cap);
         return VVS_ERR_CAPACITY;
     }
     s->pts[s->npts++] = *p;
@@ -148,58 +148,58 @@ static vvs_err add_point(pts_set *s, const vvs_point *p, int32_t line, diag *d)
 
 /* An empty view is almost certainly a detection that failed; refuse it
  * rather than hand the solver a view it cannot use. */
-static vvs_err close_view(const pts_set *s, diag *d)
+static vvs_err close_view(const vvs_pts_set *s, vvs_diag *d)
 {
-    const pts_view *v;
+    const vvs_pts_view *v;
     if (s->nviews == 0)
         return VVS_OK;
     v = &s->views[s->nviews - 1];
     if (v->n == 0) {
-        diag_set(d, v->line, "view '%s' has no points", v->name);
+        vvs_diag_set(d, v->line, "view '%s' has no points", v->name);
         return VVS_ERR_PARSE;
     }
     return VVS_OK;
 }
 
-static vvs_err parse_line(pts_set *s, const tok *t, int nt, int32_t line, int *have_magic,
-                          int *have_image, diag *d)
+static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, int *have_magic,
+                          int *have_image, vvs_diag *d)
 {
     vvs_err rc;
     int i;
     if (!*have_magic) {
         if (nt >= 1 && tok_is(&t[0], "vvs-points")) {
             if (nt != 2) {
-                diag_set(d, line, "magic line must be 'vvs-points 1'");
+                vvs_diag_set(d, line, "magic line must be 'vvs-points 1'");
                 return VVS_ERR_PARSE;
             }
             if (!tok_is(&t[1], "1")) {
-                diag_set(d, line, "unsupported version '%.*s' (this reader knows 'vvs-points 1')",
+                vvs_diag_set(d, line, "unsupported version '%.*s' (this reader knows 'vvs-points 1')",
                          (int)(t[1].len > 32 ? 32 : t[1].len), t[1].s);
                 return VVS_ERR_UNSUPPORTED;
             }
             *have_magic = 1;
             return VVS_OK;
         }
-        diag_set(d, line, "missing magic line 'vvs-points 1' (not a .pts file?)");
+        vvs_diag_set(d, line, "missing magic line 'vvs-points 1' (not a .pts file?)");
         return VVS_ERR_PARSE;
     }
     if (tok_is(&t[0], "image")) {
         long w = 0, h = 0;
         if (*have_image) {
-            diag_set(d, line, "second 'image' line");
+            vvs_diag_set(d, line, "second 'image' line");
             return VVS_ERR_PARSE;
         }
         if (s->nviews > 0) {
-            diag_set(d, line, "'image' must come before the first view");
+            vvs_diag_set(d, line, "'image' must come before the first view");
             return VVS_ERR_PARSE;
         }
         if (nt != 3) {
-            diag_set(d, line, "expected 'image WIDTH HEIGHT', got %d fields", nt);
+            vvs_diag_set(d, line, "expected 'image WIDTH HEIGHT', got %d fields", nt);
             return VVS_ERR_PARSE;
         }
-        if (num_parse_int(t[1].s, t[1].len, 1, PTS_MAX_IMAGE_SIDE, &w) != NUM_OK ||
-            num_parse_int(t[2].s, t[2].len, 1, PTS_MAX_IMAGE_SIDE, &h) != NUM_OK) {
-            diag_set(d, line, "image size must be two integers in [1, %d]", PTS_MAX_IMAGE_SIDE);
+        if (vvs_num_parse_int(t[1].s, t[1].len, 1, VVS_PTS_MAX_IMAGE_SIDE, &w) != VVS_NUM_OK ||
+            vvs_num_parse_int(t[2].s, t[2].len, 1, VVS_PTS_MAX_IMAGE_SIDE, &h) != VVS_NUM_OK) {
+            vvs_diag_set(d, line, "image size must be two integers in [1, %d]", VVS_PTS_MAX_IMAGE_SIDE);
             return VVS_ERR_PARSE;
         }
         s->width = (int32_t)w;
@@ -209,11 +209,11 @@ static vvs_err parse_line(pts_set *s, const tok *t, int nt, int32_t line, int *h
     }
     if (tok_is(&t[0], "view")) {
         if (nt != 2) {
-            diag_set(d, line, "expected 'view NAME' (a name without spaces), got %d fields", nt);
+            vvs_diag_set(d, line, "expected 'view NAME' (a name without spaces), got %d fields", nt);
             return VVS_ERR_PARSE;
         }
         if (!*have_image) {
-            diag_set(d, line, "'image WIDTH HEIGHT' must come before the first view");
+            vvs_diag_set(d, line, "'image WIDTH HEIGHT' must come before the first view");
             return VVS_ERR_PARSE;
         }
         rc = close_view(s, d);
@@ -222,29 +222,29 @@ static vvs_err parse_line(pts_set *s, const tok *t, int nt, int32_t line, int *h
         return open_view(s, t[1].s, t[1].len, line, d);
     }
     if (tok_is(&t[0], "guess")) {
-        pts_view *v;
+        vvs_pts_view *v;
         vvs_real g[6];
         if (s->nviews == 0) {
-            diag_set(d, line, "'guess' before any view");
+            vvs_diag_set(d, line, "'guess' before any view");
             return VVS_ERR_PARSE;
         }
         v = &s->views[s->nviews - 1];
         if (v->has_guess) {
-            diag_set(d, line, "second 'guess' in view '%s'", v->name);
+            vvs_diag_set(d, line, "second 'guess' in view '%s'", v->name);
             return VVS_ERR_PARSE;
         }
         if (v->n > 0) {
-            diag_set(d, line, "'guess' must come right after 'view', before the points");
+            vvs_diag_set(d, line, "'guess' must come right after 'view', before the points");
             return VVS_ERR_PARSE;
         }
         if (nt != 7) {
-            diag_set(d, line, "expected 'guess tx ty tz rx ry rz' (6 numbers), got %d", nt - 1);
+            vvs_diag_set(d, line, "expected 'guess tx ty tz rx ry rz' (6 numbers), got %d", nt - 1);
             return VVS_ERR_PARSE;
         }
         for (i = 0; i < 6; i++) {
-            num_status st = num_parse_real(t[i + 1].s, t[i + 1].len, &g[i]);
-            if (st != NUM_OK) {
-                diag_set(d, line, "guess field %d: %s '%.*s'", i + 1, num_msg(st),
+            vvs_num_status st = vvs_num_parse_real(t[i + 1].s, t[i + 1].len, &g[i]);
+            if (st != VVS_NUM_OK) {
+                vvs_diag_set(d, line, "guess field %d: %s '%.*s'", i + 1, num_msg(st),
                          (int)(t[i + 1].len > 32 ? 32 : t[i + 1].len), t[i + 1].s);
                 return num_err(st);
             }
@@ -258,27 +258,27 @@ static vvs_err parse_line(pts_set *s, const tok *t, int nt, int32_t line, int *h
         double probe;
         vvs_real f[5];
         vvs_point p;
-        num_status st0 = num_parse_double(t[0].s, t[0].len, &probe);
-        if (st0 == NUM_MALFORMED) {
+        vvs_num_status st0 = vvs_num_parse_double(t[0].s, t[0].len, &probe);
+        if (st0 == VVS_NUM_MALFORMED) {
             if (tok_is(&t[0], "vvs-points"))
-                diag_set(d, line, "magic line repeated");
+                vvs_diag_set(d, line, "magic line repeated");
             else
-                diag_set(d, line, "unknown directive '%.*s' (expected image, view, guess or X Y Z u v)",
+                vvs_diag_set(d, line, "unknown directive '%.*s' (expected image, view, guess or X Y Z u v)",
                          (int)(t[0].len > 32 ? 32 : t[0].len), t[0].s);
             return VVS_ERR_PARSE;
         }
         if (s->nviews == 0) {
-            diag_set(d, line, "point before any 'view' line");
+            vvs_diag_set(d, line, "point before any 'view' line");
             return VVS_ERR_PARSE;
         }
         if (nt != 5) {
-            diag_set(d, line, "expected 5 fields (X Y Z u v), got %d", nt);
+            vvs_diag_set(d, line, "expected 5 fields (X Y Z u v), got %d", nt);
             return VVS_ERR_PARSE;
         }
         for (i = 0; i < 5; i++) {
-            num_status st = num_parse_real(t[i].s, t[i].len, &f[i]);
-            if (st != NUM_OK) {
-                diag_set(d, line, "field %d: %s '%.*s'", i + 1, num_msg(st),
+            vvs_num_status st = vvs_num_parse_real(t[i].s, t[i].len, &f[i]);
+            if (st != VVS_NUM_OK) {
+                vvs_diag_set(d, line, "field %d: %s '%.*s'", i + 1, num_msg(st),
                          (int)(t[i].len > 32 ? 32 : t[i].len), t[i].s);
                 return num_err(st);
             }
@@ -292,13 +292,13 @@ static vvs_err parse_line(pts_set *s, const tok *t, int nt, int32_t line, int *h
     }
 }
 
-vvs_err pts_parse(pts_set *s, const char *text, size_t len, diag *d)
+vvs_err vvs_pts_parse(vvs_pts_set *s, const char *text, size_t len, vvs_diag *d)
 {
     size_t pos = 0;
     int32_t line = 0;
     int have_magic = 0, have_image = 0;
     vvs_err rc;
-    diag_clear(d);
+    vvs_diag_clear(d);
     while (pos < len) {
         size_t end = pos, i;
         tok t[PTS_MAX_TOK];
@@ -306,14 +306,14 @@ vvs_err pts_parse(pts_set *s, const char *text, size_t len, diag *d)
         while (end < len && text[end] != '\n')
             end++;
         if (line == INT32_MAX) {
-            diag_set(d, line, "too many lines");
+            vvs_diag_set(d, line, "too many lines");
             return VVS_ERR_CAPACITY;
         }
         line++;
         for (i = pos; i < end; i++) {
             unsigned char c = (unsigned char)text[i];
             if ((c < ' ' && c != '\t' && c != '\r') || c == 0x7f) {
-                diag_set(d, line, "control character 0x%02x (not a text file?)", c);
+                vvs_diag_set(d, line, "control character 0x%02x (not a text file?)", c);
                 return VVS_ERR_PARSE;
             }
         }
@@ -328,28 +328,28 @@ vvs_err pts_parse(pts_set *s, const char *text, size_t len, diag *d)
     if (line == 0)
         line = 1;
     if (!have_magic) {
-        diag_set(d, line, "missing magic line 'vvs-points 1' (empty file?)");
+        vvs_diag_set(d, line, "missing magic line 'vvs-points 1' (empty file?)");
         return VVS_ERR_PARSE;
     }
     if (!have_image) {
-        diag_set(d, line, "no 'image WIDTH HEIGHT' line");
+        vvs_diag_set(d, line, "no 'image WIDTH HEIGHT' line");
         return VVS_ERR_PARSE;
     }
     if (s->nviews == 0) {
-        diag_set(d, line, "no views");
+        vvs_diag_set(d, line, "no views");
         return VVS_ERR_PARSE;
     }
     return close_view(s, d);
 }
 
-vvs_err pts_read(pts_set *s, const char *path, diag *d)
+vvs_err vvs_pts_read(vvs_pts_set *s, const char *path, vvs_diag *d)
 {
     char *text = NULL;
     size_t len = 0;
-    vvs_err rc = textfile_read(path, &text, &len, d);
+    vvs_err rc = vvs_textfile_read(path, &text, &len, d);
     if (rc != VVS_OK)
         return rc;
-    rc = pts_parse(s, text, len, d);
+    rc = vvs_pts_parse(s, text, len, d);
     free(text);
     return rc;
 }
@@ -374,24 +374,24 @@ static int point_finite(const vvs_point *p)
     return all_finite(v, 5);
 }
 
-vvs_err pts_add_view(pts_set *s, const char *name, const vvs_real guess[6],
-                     const vvs_point *pts, int32_t n, diag *d)
+vvs_err vvs_pts_add_view(vvs_pts_set *s, const char *name, const vvs_real guess[6],
+                     const vvs_point *pts, int32_t n, vvs_diag *d)
 {
     int32_t i;
     vvs_err rc;
     int32_t nviews0 = s->nviews, npts0 = s->npts;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!name || (n > 0 && !pts) || n < 1) {
-        diag_set(d, 0, "a view needs a name and at least one point");
+        vvs_diag_set(d, 0, "a view needs a name and at least one point");
         return VVS_ERR_INVALID;
     }
     if (guess && !all_finite(guess, 6)) {
-        diag_set(d, 0, "view '%s': non-finite guess", name);
+        vvs_diag_set(d, 0, "view '%s': non-finite guess", name);
         return VVS_ERR_NONFINITE;
     }
     for (i = 0; i < n; i++) {
         if (!point_finite(&pts[i])) {
-            diag_set(d, 0, "view '%s': point %d is not finite", name, (int)i);
+            vvs_diag_set(d, 0, "view '%s': point %d is not finite", name, (int)i);
             return VVS_ERR_NONFINITE;
         }
     }
@@ -413,13 +413,13 @@ vvs_err pts_add_view(pts_set *s, const char *name, const vvs_real guess[6],
     return VVS_OK;
 }
 
-vvs_err pts_write(FILE *f, const pts_set *s)
+vvs_err vvs_pts_write(FILE *f, const vvs_pts_set *s)
 {
     int32_t i, j;
     fprintf(f, "vvs-points 1\n");
     fprintf(f, "image %d %d\n", (int)s->width, (int)s->height);
     for (i = 0; i < s->nviews; i++) {
-        const pts_view *v = &s->views[i];
+        const vvs_pts_view *v = &s->views[i];
         fprintf(f, "view %s\n", v->name);
         if (v->has_guess)
             fprintf(f, "guess %.17g %.17g %.17g %.17g %.17g %.17g\n", (double)v->guess[0],
@@ -434,23 +434,23 @@ vvs_err pts_write(FILE *f, const pts_set *s)
     return ferror(f) ? VVS_ERR_IO : VVS_OK;
 }
 
-vvs_err pts_write_file(const char *path, const pts_set *s, diag *d)
+vvs_err vvs_pts_write_file(const char *path, const vvs_pts_set *s, vvs_diag *d)
 {
-    atomic_file af;
+    vvs_atomic_file af;
     vvs_err rc;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (s->width < 1 || s->height < 1 || s->nviews < 1) {
-        diag_set(d, 0, "%s: refusing to write a set without image size or views", path);
+        vvs_diag_set(d, 0, "%s: refusing to write a set without image size or views", path);
         return VVS_ERR_INVALID;
     }
-    rc = atomic_open(&af, path, d);
+    rc = vvs_atomic_open(&af, path, d);
     if (rc != VVS_OK)
         return rc;
-    rc = pts_write(af.f, s);
+    rc = vvs_pts_write(af.f, s);
     if (rc != VVS_OK) {
-        diag_set(d, 0, "%s: write failed", path);
-        atomic_abort(&af);
+        vvs_diag_set(d, 0, "%s: write failed", path);
+        vvs_atomic_abort(&af);
         return rc;
     }
-    return atomic_commit(&af, d);
+    return vvs_atomic_commit(&af, d);
 }

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -17,13 +17,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char *text = malloc(size ? size : 1);
     vvs_camera cam, back;
-    diag d;
+    vvs_diag d;
     vvs_err rc;
     if (!text)
         return 0;
     if (size)
         memcpy(text, data, size);
-    rc = camfile_parse(text, size, &cam, NULL, &d);
+    rc = vvs_camfile_parse(text, size, &cam, NULL, &d);
     free(text);
     if (rc != VVS_OK) {
         if (d.msg[0] == '\0')
@@ -39,14 +39,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         long n;
         if (!f)
             return 0;
-        if (camfile_write(f, &cam, -1.0) != VVS_OK)
+        if (vvs_camfile_write(f, &cam, -1.0) != VVS_OK)
             abort();
         n = ftell(f);
         rewind(f);
         out = malloc((size_t)n + 1);
         if (out && fread(out, 1, (size_t)n, f) == (size_t)n) {
             len = (size_t)n;
-            if (camfile_parse(out, len, &back, NULL, &d) != VVS_OK ||
+            if (vvs_camfile_parse(out, len, &back, NULL, &d) != VVS_OK ||
                 back.model != cam.model || memcmp(back.p, cam.p, sizeof cam.p) != 0)
                 abort();
         }

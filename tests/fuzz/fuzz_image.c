@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -18,26 +18,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     /* a private copy, so ASan sees any read past the end */
     uint8_t *bytes = malloc(size ? size : 1);
-    image_grey g;
-    diag d;
+    vvs_grey_image g;
+    vvs_diag d;
     vvs_err rc;
     if (!bytes)
         return 0;
     if (size)
         memcpy(bytes, data, size);
-    rc = image_decode(bytes, size, &g, &d);
+    rc = vvs_imgfile_decode(bytes, size, &g, &d);
     if (rc == VVS_OK) {
         size_t k, n;
         unsigned sum = 0;
-        if (!g.data || g.width < 1 || g.height < 1 || g.width > IMAGE_MAX_SIDE ||
-            g.height > IMAGE_MAX_SIDE)
+        if (!g.data || g.width < 1 || g.height < 1 || g.width > VVS_IMGFILE_MAX_SIDE ||
+            g.height > VVS_IMGFILE_MAX_SIDE)
             abort();
         n = (size_t)g.width * (size_t)g.height;
         for (k = 0; k < n; k++)
             sum += g.data[k];
         if (sum == 0xFFFFFFFFu) /* keeps the loop */
             abort();
-        image_free(&g);
+        vvs_grey_image_free(&g);
     } else if (g.data || g.width || d.msg[0] == '\0') {
         abort();
     }

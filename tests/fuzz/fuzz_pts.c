@@ -10,26 +10,26 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pts.h"
+#include "vvs/host/pts.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static vvs_point pool[4096];
-static pts_set set;
+static vvs_pts_set set;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     /* a private copy, so ASan sees any read past the end */
     char *text = malloc(size ? size : 1);
-    diag d;
+    vvs_diag d;
     vvs_err rc;
     int32_t i, total = 0;
     if (!text)
         return 0;
     if (size)
         memcpy(text, data, size);
-    pts_init(&set, pool, (int32_t)(sizeof pool / sizeof pool[0]));
-    rc = pts_parse(&set, text, size, &d);
+    vvs_pts_init(&set, pool, (int32_t)(sizeof pool / sizeof pool[0]));
+    rc = vvs_pts_parse(&set, text, size, &d);
     if (rc != VVS_OK) {
         if (d.line < 1 || d.msg[0] == '\0')
             abort();

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -18,8 +18,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char *spec = malloc(size + 1);
     vvs_target t, t2, sentinel;
-    char buf[TARGETSPEC_MAX_LEN];
-    diag d;
+    char buf[VVS_TARGETSPEC_MAX_LEN];
+    vvs_diag d;
     if (!spec)
         return 0;
     if (size)
@@ -27,14 +27,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     spec[size] = '\0';
     memset(&sentinel, 0x5A, sizeof sentinel);
     t = sentinel;
-    if (targetspec_parse(spec, &t, &d) != VVS_OK) {
+    if (vvs_targetspec_parse(spec, &t, &d) != VVS_OK) {
         if (d.msg[0] == '\0' || memcmp(&t, &sentinel, sizeof t) != 0)
             abort();
     } else {
         if (vvs_target_check(&t) != VVS_OK)
             abort();
-        if (targetspec_format(&t, buf, sizeof buf) != VVS_OK ||
-            targetspec_parse(buf, &t2, &d) != VVS_OK || t2.type != t.type || t2.rows != t.rows ||
+        if (vvs_targetspec_format(&t, buf, sizeof buf) != VVS_OK ||
+            vvs_targetspec_parse(buf, &t2, &d) != VVS_OK || t2.type != t.type || t2.rows != t.rows ||
             t2.cols != t.cols || t2.spacing != t.spacing || t2.radius != t.radius)
             abort();
     }

@@ -32,7 +32,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "atomic_file.h"
+#include "vvs/host/atomic_file.h"
 
 #define FIFO_TIMEOUT_S 10u /* a reader or writer blocked longer than this is a failure */
 
@@ -114,22 +114,22 @@ static mode_t type_of(const char *path)
 }
 
 /* Open path, write text, then commit (or abort when commit is 0). */
-static vvs_err write_text(const char *path, const char *text, int commit, diag *d)
+static vvs_err write_text(const char *path, const char *text, int commit, vvs_diag *d)
 {
-    atomic_file af;
-    vvs_err e = atomic_open(&af, path, d);
+    vvs_atomic_file af;
+    vvs_err e = vvs_atomic_open(&af, path, d);
     if (e != VVS_OK)
         return e;
     fputs(text, af.f);
     if (commit)
-        return atomic_commit(&af, d);
-    atomic_abort(&af);
+        return vvs_atomic_commit(&af, d);
+    vvs_atomic_abort(&af);
     return VVS_OK;
 }
 
 static void test_new_path(void **state)
 {
-    diag d;
+    vvs_diag d;
     struct stat st;
     mode_t old = umask(022);
     (void)state;
@@ -145,7 +145,7 @@ static void test_new_path(void **state)
 
 static void test_replace_regular(void **state)
 {
-    diag d;
+    vvs_diag d;
     struct stat st;
     mode_t old = umask(022);
     (void)state;
@@ -161,18 +161,18 @@ static void test_replace_regular(void **state)
 
 static void test_abort_keeps_file(void **state)
 {
-    atomic_file af;
-    diag d;
+    vvs_atomic_file af;
+    vvs_diag d;
     (void)state;
     put(in_dir("keep.txt"), "old\n", 0644);
     assert_int_equal(write_text(in_dir("keep.txt"), "partial", 0, &d), VVS_OK);
     assert_string_equal(slurp(in_dir("keep.txt")), "old\n");
     assert_int_equal(entries(dir), 1);
     /* a failed open leaves nothing to abort, and abort is still safe */
-    assert_int_equal(atomic_open(&af, in_dir("no/such/dir/x"), &d), VVS_ERR_IO);
+    assert_int_equal(vvs_atomic_open(&af, in_dir("no/such/dir/x"), &d), VVS_ERR_IO);
     assert_null(af.f);
-    atomic_abort(&af);
-    assert_int_equal(atomic_open(&af, "", &d), VVS_ERR_INVALID);
+    vvs_atomic_abort(&af);
+    assert_int_equal(vvs_atomic_open(&af, "", &d), VVS_ERR_INVALID);
     assert_int_equal(entries(dir), 1);
 }
 
@@ -197,7 +197,7 @@ static int make_node(const char *name, unsigned minor)
 
 static void test_char_device(void **state)
 {
-    diag d;
+    vvs_diag d;
     struct stat st;
     (void)state;
     if (!make_node("null", 3) || !make_node("full", 7))
@@ -245,7 +245,7 @@ static void test_fifo(void **state)
     size_t n = 0;
     ssize_t r;
     vvs_err e;
-    diag d;
+    vvs_diag d;
     pid_t pid;
     (void)state;
     if (emu && emu[0] == '1') {
@@ -287,7 +287,7 @@ static void test_proc_fd(void **state)
     char path[64], got[64];
     int fd[2];
     ssize_t n;
-    diag d;
+    vvs_diag d;
     (void)state;
     assert_int_equal(pipe(fd), 0);
     snprintf(path, sizeof path, "/proc/self/fd/%d", fd[1]);
@@ -308,7 +308,7 @@ static void test_proc_fd(void **state)
 static void test_socket(void **state)
 {
     struct sockaddr_un sa;
-    diag d;
+    vvs_diag d;
     int s = socket(AF_UNIX, SOCK_STREAM, 0);
     (void)state;
     assert_true(s >= 0);
@@ -326,7 +326,7 @@ static void test_socket(void **state)
 
 static void test_directory(void **state)
 {
-    diag d;
+    vvs_diag d;
     (void)state;
     assert_int_equal(mkdir(in_dir("d"), 0777), 0);
     assert_int_equal(write_text(in_dir("d"), "x", 1, &d), VVS_ERR_IO);
@@ -340,7 +340,7 @@ static void test_symlink(void **state)
 {
     char link[64];
     ssize_t n;
-    diag d;
+    vvs_diag d;
     (void)state;
     /* top -> mid -> sub/../sub/target.txt, relative at every hop */
     assert_int_equal(mkdir(in_dir("sub"), 0777), 0);
@@ -362,7 +362,7 @@ static void test_symlink(void **state)
 
 static void test_dangling_symlink(void **state)
 {
-    diag d;
+    vvs_diag d;
     (void)state;
     assert_int_equal(symlink("made.txt", in_dir("dangle")), 0);
     assert_int_equal(write_text(in_dir("dangle"), "created\n", 1, &d), VVS_OK);
@@ -400,19 +400,19 @@ static void restore_stdout(int saved)
 static void test_stdout(void **state)
 {
     char cwd[512];
-    atomic_file af;
+    vvs_atomic_file af;
     vvs_err opened, committed, full = VVS_OK;
     int saved, same, still_open, have_full = access("/dev/full", W_OK) == 0;
-    diag d;
+    vvs_diag d;
     (void)state;
     assert_non_null(getcwd(cwd, sizeof cwd));
     assert_int_equal(chdir(dir), 0); /* a file named "-" would land here */
     redirect_stdout("captured", &saved);
-    opened = atomic_open(&af, "-", &d);
+    opened = vvs_atomic_open(&af, "-", &d);
     same = opened == VVS_OK && af.f == stdout;
     if (opened == VVS_OK) {
         fputs("on stdout\n", af.f);
-        committed = atomic_commit(&af, &d);
+        committed = vvs_atomic_commit(&af, &d);
     } else {
         committed = opened;
     }

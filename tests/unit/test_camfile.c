@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 
 /* Values parsed from decimal text: exact in double, to float rounding in a
  * float build (the text is parsed as double, then rounded once). */
@@ -125,9 +125,9 @@ static void test_accepts(void **state)
         const accept_case *c = &accepts[i];
         vvs_camera cam;
         double avg = 0.0;
-        diag d;
+        vvs_diag d;
         int32_t k;
-        vvs_err rc = camfile_parse(c->text, strlen(c->text), &cam, &avg, &d);
+        vvs_err rc = vvs_camfile_parse(c->text, strlen(c->text), &cam, &avg, &d);
         if (rc != VVS_OK) {
             print_error("case '%s': rc %d line %d: %s\n", c->name, (int)rc, (int)d.line, d.msg);
             fail();
@@ -250,11 +250,11 @@ static void test_rejects(void **state)
     for (i = 0; i < sizeof rejects / sizeof rejects[0]; i++) {
         const reject_case *c = &rejects[i];
         vvs_camera cam, before;
-        diag d;
+        vvs_diag d;
         vvs_err rc;
         memset(&cam, 0xA5, sizeof cam); /* canary: a refused parse leaves it */
         before = cam;
-        rc = camfile_parse(c->text, strlen(c->text), &cam, NULL, &d);
+        rc = vvs_camfile_parse(c->text, strlen(c->text), &cam, NULL, &d);
         if (rc != c->err || d.line != c->line || !strstr(d.msg, c->msg)) {
             print_error("case '%s': got rc %d line %d msg '%s'; want rc %d line %d msg ~'%s'\n",
                         c->name, (int)rc, (int)d.line, d.msg, (int)c->err, (int)c->line, c->msg);
@@ -272,7 +272,7 @@ static char *write_to_string(const vvs_camera *cam, double avg, size_t *len)
     long n;
     char *buf;
     assert_non_null(f);
-    assert_int_equal(camfile_write(f, cam, avg), VVS_OK);
+    assert_int_equal(vvs_camfile_write(f, cam, avg), VVS_OK);
     n = ftell(f);
     assert_true(n > 0);
     rewind(f);
@@ -292,7 +292,7 @@ static void test_round_trip(void **state)
     for (m = 0; m < VVS_MODEL_COUNT; m++) {
         vvs_camera cam, back;
         double avg = -2.0;
-        diag d;
+        vvs_diag d;
         size_t len;
         char *text;
         int32_t i, np;
@@ -308,7 +308,7 @@ static void test_round_trip(void **state)
         for (i = 4; i < np; i++)
             cam.p[i] = (m == VVS_MODEL_BROWN ? VVS_R(0.1) : VVS_R(1e-7)) / (vvs_real)(i - 2);
         text = write_to_string(&cam, 0.1, &len);
-        assert_int_equal(camfile_parse(text, len, &back, &avg, &d), VVS_OK);
+        assert_int_equal(vvs_camfile_parse(text, len, &back, &avg, &d), VVS_OK);
         assert_int_equal(back.model, cam.model);
         assert_int_equal(back.width, 1280);
         assert_int_equal(back.height, 960);
@@ -324,7 +324,7 @@ static void test_round_trip(void **state)
         text = write_to_string(&cam, -1.0, &len);
         assert_null(strstr(text, "image_width"));
         assert_null(strstr(text, "avg_reprojection_error"));
-        assert_int_equal(camfile_parse(text, len, &back, &avg, &d), VVS_OK);
+        assert_int_equal(vvs_camfile_parse(text, len, &back, &avg, &d), VVS_OK);
         assert_int_equal(back.width, 0);
         assert_true(avg == -1.0);
         free(text);
@@ -341,10 +341,10 @@ static void test_write_refuses(void **state)
                                      VVS_R(320.0), VVS_R(240.0)), VVS_OK);
     cam.width = 640;
     cam.height = 0; /* half an image size */
-    assert_int_equal(camfile_write(f, &cam, 0.0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camfile_write(f, &cam, 0.0), VVS_ERR_INVALID);
     cam.height = 480;
     cam.p[VVS_P_PX] = VVS_R(-1.0);
-    assert_int_equal(camfile_write(f, &cam, 0.0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camfile_write(f, &cam, 0.0), VVS_ERR_INVALID);
     fclose(f);
 }
 
@@ -353,7 +353,7 @@ static void test_write_file_atomic(void **state)
     char path[512];
     const char *dir = getenv("VVS_BUILDDIR");
     vvs_camera cam, back;
-    diag d;
+    vvs_diag d;
     FILE *f;
     char line[64];
     (void)state;
@@ -365,19 +365,19 @@ static void test_write_file_atomic(void **state)
     assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, VVS_R(800.0), VVS_R(800.0),
                                      VVS_R(320.0), VVS_R(240.0)), VVS_OK);
     cam.p[VVS_P_PX] = VVS_R(0.0); /* invalid: refused, old file intact */
-    assert_int_equal(camfile_write_file(path, &cam, 0.5, &d), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camfile_write_file(path, &cam, 0.5, &d), VVS_ERR_INVALID);
     f = fopen(path, "r");
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
     fclose(f);
     assert_string_equal(line, "old\n");
     cam.p[VVS_P_PX] = VVS_R(800.0);
-    assert_int_equal(camfile_write_file(path, &cam, 0.5, &d), VVS_OK);
-    assert_int_equal(camfile_read(path, &back, NULL, &d), VVS_OK);
+    assert_int_equal(vvs_camfile_write_file(path, &cam, 0.5, &d), VVS_OK);
+    assert_int_equal(vvs_camfile_read(path, &back, NULL, &d), VVS_OK);
     assert_int_equal(back.model, VVS_MODEL_RADIAL);
     remove(path);
-    assert_int_equal(camfile_read(path, &back, NULL, &d), VVS_ERR_IO);
-    assert_int_equal(camfile_write_file("/nonexistent/dir/c.yaml", &cam, 0.5, &d), VVS_ERR_IO);
+    assert_int_equal(vvs_camfile_read(path, &back, NULL, &d), VVS_ERR_IO);
+    assert_int_equal(vvs_camfile_write_file("/nonexistent/dir/c.yaml", &cam, 0.5, &d), VVS_ERR_IO);
 }
 
 int main(void)

@@ -12,14 +12,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
-#include "image_io.h"
-#include "targetspec.h"
+#include "vvs/host/imgfile.h"
+#include "vvs/host/targetspec.h"
 
 #define JPEG_MAX_ERR 6 /* grey levels: quality 95 on a smooth ramp */
 
-static vvs_err decode_str(const char *s, size_t n, image_grey *img, diag *d)
+static vvs_err decode_str(const char *s, size_t n, vvs_grey_image *img, vvs_diag *d)
 {
-    return image_decode((const uint8_t *)s, n, img, d);
+    return vvs_imgfile_decode((const uint8_t *)s, n, img, d);
 }
 
 static void test_pgm_variants(void **state)
@@ -29,32 +29,32 @@ static void test_pgm_variants(void **state)
     static const char p5_16[] = "P5 2 1 65535\n\xff\xff\x80\x00";
     static const char p6[] = "P6 2 1 255\n\xff\x00\x00\x00\x00\xff";
     static const char p3[] = "P3 1 1 255 10 200 30";
-    image_grey g;
-    diag d;
+    vvs_grey_image g;
+    vvs_diag d;
     (void)state;
     assert_int_equal(decode_str(p5, sizeof p5 - 1, &g, &d), VVS_OK);
     assert_int_equal(g.width, 3);
     assert_int_equal(g.height, 2);
     assert_int_equal(g.data[1], 0x80);
     assert_int_equal(g.data[5], 3);
-    image_free(&g);
+    vvs_grey_image_free(&g);
     assert_null(g.data);
     assert_int_equal(decode_str(p2, sizeof p2 - 1, &g, &d), VVS_OK);
     assert_int_equal(g.data[1], 255); /* 15 of 15 */
     assert_int_equal(g.data[2], 119); /* 7/15 -> (7 * 255 + 7) / 15 */
     assert_int_equal(g.data[5], 51);
-    image_free(&g);
+    vvs_grey_image_free(&g);
     assert_int_equal(decode_str(p5_16, sizeof p5_16 - 1, &g, &d), VVS_OK);
     assert_int_equal(g.data[0], 255);
     assert_int_equal(g.data[1], 128);
-    image_free(&g);
+    vvs_grey_image_free(&g);
     assert_int_equal(decode_str(p6, sizeof p6 - 1, &g, &d), VVS_OK);
     assert_int_equal(g.data[0], (77 * 255 + 128) >> 8); /* red */
     assert_int_equal(g.data[1], (29 * 255 + 128) >> 8); /* blue */
-    image_free(&g);
+    vvs_grey_image_free(&g);
     assert_int_equal(decode_str(p3, sizeof p3 - 1, &g, &d), VVS_OK);
     assert_int_equal(g.data[0], (77 * 10 + 150 * 200 + 29 * 30 + 128) >> 8);
-    image_free(&g);
+    vvs_grey_image_free(&g);
 }
 
 static void test_pgm_bad(void **state)
@@ -89,8 +89,8 @@ static void test_pgm_bad(void **state)
     size_t i;
     (void)state;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        image_grey g = {(uint8_t *)1, 9, 9};
-        diag d;
+        vvs_grey_image g = {(uint8_t *)1, 9, 9};
+        vvs_diag d;
         vvs_err e = decode_str(cases[i].text, cases[i].len, &g, &d);
         if (e != cases[i].want || !strstr(d.msg, cases[i].msg))
             fail_msg("case %d: %d '%s'", (int)i, (int)e, d.msg);
@@ -104,19 +104,19 @@ static void test_sniff(void **state)
     static const uint8_t jpg[] = {0xFF, 0xD8, 0xFF, 0xE0};
     static const uint8_t png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     (void)state;
-    assert_int_equal(image_sniff(jpg, sizeof jpg), IMAGE_JPEG);
-    assert_int_equal(image_sniff(png, sizeof png), IMAGE_PNG);
-    assert_int_equal(image_sniff((const uint8_t *)"P5 ", 3), IMAGE_PGM);
-    assert_int_equal(image_sniff((const uint8_t *)"P5x", 3), IMAGE_UNKNOWN);
-    assert_int_equal(image_sniff(NULL, 9), IMAGE_UNKNOWN);
-    assert_string_equal(image_format_name(IMAGE_JPEG), "JPEG");
-    assert_string_equal(image_format_name((image_format)99), "unknown");
-    assert_true(image_format_readable(IMAGE_PGM));
-    assert_false(image_format_readable(IMAGE_BMP));
-    assert_int_equal(image_format_for_path("a/b.PNG"), IMAGE_PNG);
-    assert_int_equal(image_format_for_path("x.jpeg"), IMAGE_JPEG);
-    assert_int_equal(image_format_for_path("x.pgm"), IMAGE_PGM);
-    assert_int_equal(image_format_for_path("png"), IMAGE_PGM);
+    assert_int_equal(vvs_imgfile_sniff(jpg, sizeof jpg), VVS_IMGFILE_JPEG);
+    assert_int_equal(vvs_imgfile_sniff(png, sizeof png), VVS_IMGFILE_PNG);
+    assert_int_equal(vvs_imgfile_sniff((const uint8_t *)"P5 ", 3), VVS_IMGFILE_PGM);
+    assert_int_equal(vvs_imgfile_sniff((const uint8_t *)"P5x", 3), VVS_IMGFILE_UNKNOWN);
+    assert_int_equal(vvs_imgfile_sniff(NULL, 9), VVS_IMGFILE_UNKNOWN);
+    assert_string_equal(vvs_imgfile_format_name(VVS_IMGFILE_JPEG), "JPEG");
+    assert_string_equal(vvs_imgfile_format_name((vvs_imgfile_format)99), "unknown");
+    assert_true(vvs_imgfile_format_readable(VVS_IMGFILE_PGM));
+    assert_false(vvs_imgfile_format_readable(VVS_IMGFILE_BMP));
+    assert_int_equal(vvs_imgfile_format_for_path("a/b.PNG"), VVS_IMGFILE_PNG);
+    assert_int_equal(vvs_imgfile_format_for_path("x.jpeg"), VVS_IMGFILE_JPEG);
+    assert_int_equal(vvs_imgfile_format_for_path("x.pgm"), VVS_IMGFILE_PGM);
+    assert_int_equal(vvs_imgfile_format_for_path("png"), VVS_IMGFILE_PGM);
 }
 
 /* Write a gradient with a stride and pixel stride 2 in fmt, read it back. */
@@ -125,8 +125,8 @@ static void round_trip(const char *name, int exact)
     static uint8_t buf[80 * 23];
     char path[256];
     vvs_image v;
-    image_grey g;
-    diag d;
+    vvs_grey_image g;
+    vvs_diag d;
     int32_t x, y;
     const char *dir = getenv("VVS_BUILDDIR");
     snprintf(path, sizeof path, "%s/%s", dir ? dir : ".", name);
@@ -140,8 +140,8 @@ static void round_trip(const char *name, int exact)
     v.height = 23;
     v.stride = 80;
     v.pixel_stride = 2;
-    assert_int_equal(image_write(path, &v, "test", &d), VVS_OK);
-    assert_int_equal(image_read(path, &g, &d), VVS_OK);
+    assert_int_equal(vvs_imgfile_write(path, &v, "test", &d), VVS_OK);
+    assert_int_equal(vvs_imgfile_read(path, &g, &d), VVS_OK);
     assert_int_equal(g.width, 37);
     assert_int_equal(g.height, 23);
     for (y = 0; y < 23; y++)
@@ -152,41 +152,41 @@ static void round_trip(const char *name, int exact)
             else
                 assert_true(abs(a - b) <= JPEG_MAX_ERR);
         }
-    image_free(&g);
+    vvs_grey_image_free(&g);
     remove(path);
 }
 
 static void test_round_trips(void **state)
 {
-    image_grey g;
-    diag d;
+    vvs_grey_image g;
+    vvs_diag d;
     vvs_image bad;
     (void)state;
     round_trip("test_image_io.pgm", 1);
-    if (image_format_readable(IMAGE_PNG))
+    if (vvs_imgfile_format_readable(VVS_IMGFILE_PNG))
         round_trip("test_image_io.png", 1);
-    if (image_format_readable(IMAGE_JPEG))
+    if (vvs_imgfile_format_readable(VVS_IMGFILE_JPEG))
         round_trip("test_image_io.jpg", 0);
-    assert_int_equal(image_read("/nonexistent/x.pgm", &g, &d), VVS_ERR_IO);
+    assert_int_equal(vvs_imgfile_read("/nonexistent/x.pgm", &g, &d), VVS_ERR_IO);
     assert_non_null(strstr(d.msg, "cannot open"));
     memset(&bad, 0, sizeof bad);
-    assert_int_equal(image_write_pgm("x.pgm", &bad, NULL, &d), VVS_ERR_INVALID);
+    assert_int_equal(vvs_imgfile_write_pgm("x.pgm", &bad, NULL, &d), VVS_ERR_INVALID);
 }
 
 static void test_corrupt_compressed(void **state)
 {
     static const uint8_t jpg[] = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x10, 'J', 'F', 'I', 'F', 0};
     static const uint8_t png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I'};
-    image_grey g;
-    diag d;
+    vvs_grey_image g;
+    vvs_diag d;
     (void)state;
-    assert_int_equal(image_decode(jpg, sizeof jpg, &g, &d),
-                     image_format_readable(IMAGE_JPEG) ? VVS_ERR_PARSE : VVS_ERR_UNSUPPORTED);
+    assert_int_equal(vvs_imgfile_decode(jpg, sizeof jpg, &g, &d),
+                     vvs_imgfile_format_readable(VVS_IMGFILE_JPEG) ? VVS_ERR_PARSE : VVS_ERR_UNSUPPORTED);
     assert_null(g.data);
-    if (!image_format_readable(IMAGE_JPEG))
+    if (!vvs_imgfile_format_readable(VVS_IMGFILE_JPEG))
         assert_non_null(strstr(d.msg, "libturbojpeg"));
-    assert_int_equal(image_decode(png, sizeof png, &g, &d),
-                     image_format_readable(IMAGE_PNG) ? VVS_ERR_PARSE : VVS_ERR_UNSUPPORTED);
+    assert_int_equal(vvs_imgfile_decode(png, sizeof png, &g, &d),
+                     vvs_imgfile_format_readable(VVS_IMGFILE_PNG) ? VVS_ERR_PARSE : VVS_ERR_UNSUPPORTED);
     assert_null(g.data);
 }
 
@@ -223,15 +223,15 @@ static void test_targetspec(void **state)
     (void)state;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         vvs_target t;
-        diag d;
-        char buf[TARGETSPEC_MAX_LEN];
+        vvs_diag d;
+        char buf[VVS_TARGETSPEC_MAX_LEN];
         vvs_err e;
         memset(&t, 0x55, sizeof t);
-        e = targetspec_parse(cases[i].spec, &t, &d);
+        e = vvs_targetspec_parse(cases[i].spec, &t, &d);
         if (e != cases[i].want)
             fail_msg("'%s': %d (%s)", cases[i].spec, (int)e, d.msg);
         if (e == VVS_OK) {
-            assert_int_equal(targetspec_format(&t, buf, sizeof buf), VVS_OK);
+            assert_int_equal(vvs_targetspec_format(&t, buf, sizeof buf), VVS_OK);
             assert_string_equal(buf, cases[i].msg_or_format);
         } else if (!strstr(d.msg, cases[i].msg_or_format)) {
             fail_msg("'%s': message '%s'", cases[i].spec, d.msg);
@@ -239,15 +239,15 @@ static void test_targetspec(void **state)
     }
     {
         vvs_target t;
-        diag d;
+        vvs_diag d;
         char small[8];
-        assert_int_equal(targetspec_parse("chessboard:9x6:0.025", &t, &d), VVS_OK);
+        assert_int_equal(vvs_targetspec_parse("chessboard:9x6:0.025", &t, &d), VVS_OK);
         assert_int_equal(t.cols, 9);
         assert_int_equal(t.rows, 6);
         assert_int_equal(t.type, VVS_TARGET_CHESSBOARD);
-        assert_int_equal(targetspec_format(&t, small, sizeof small), VVS_ERR_CAPACITY);
-        assert_int_equal(targetspec_parse(NULL, &t, &d), VVS_ERR_INVALID);
-        assert_string_equal(targetspec_type_name(VVS_TARGET_ACIRCLES), "acircles");
+        assert_int_equal(vvs_targetspec_format(&t, small, sizeof small), VVS_ERR_CAPACITY);
+        assert_int_equal(vvs_targetspec_parse(NULL, &t, &d), VVS_ERR_INVALID);
+        assert_string_equal(vvs_targetspec_type_name(VVS_TARGET_ACIRCLES), "acircles");
     }
 }
 

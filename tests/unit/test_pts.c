@@ -14,17 +14,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pts.h"
+#include "vvs/host/pts.h"
 
 /* Large enough for every table case; the capacity cases set their own. */
 #define POOL 64
 static vvs_point pool[POOL];
-static pts_set set; /* ~VVS_MAX_VIEWS entries: static, not on the stack */
+static vvs_pts_set set; /* ~VVS_MAX_VIEWS entries: static, not on the stack */
 
-static vvs_err parse(const char *text, diag *d)
+static vvs_err parse(const char *text, vvs_diag *d)
 {
-    pts_init(&set, pool, POOL);
-    return pts_parse(&set, text, strlen(text), d);
+    vvs_pts_init(&set, pool, POOL);
+    return vvs_pts_parse(&set, text, strlen(text), d);
 }
 
 /* --- rejects ---------------------------------------------------------- */
@@ -97,13 +97,13 @@ static void test_rejects(void **state)
     (void)state;
     for (i = 0; i < sizeof rejects / sizeof rejects[0]; i++) {
         const reject_case *c = &rejects[i];
-        diag d;
+        vvs_diag d;
         vvs_err rc;
         size_t len = strlen(c->text);
         if (strcmp(c->name, "NUL byte") == 0)
             len += 1; /* the NUL is part of the input */
-        pts_init(&set, pool, POOL);
-        rc = pts_parse(&set, c->text, len, &d);
+        vvs_pts_init(&set, pool, POOL);
+        rc = vvs_pts_parse(&set, c->text, len, &d);
         if (rc != c->err || d.line != c->line || !strstr(d.msg, c->msg)) {
             print_error("case '%s': got rc %d line %d msg '%s'; want rc %d line %d msg ~'%s'\n",
                         c->name, (int)rc, (int)d.line, d.msg, (int)c->err, (int)c->line, c->msg);
@@ -135,16 +135,16 @@ static void test_capacity_views(void **state)
 {
     static vvs_point big[VVS_MAX_VIEWS + 1];
     char *t;
-    diag d;
+    vvs_diag d;
     (void)state;
     t = make_text(VVS_MAX_VIEWS, 1);
-    pts_init(&set, big, VVS_MAX_VIEWS + 1);
-    assert_int_equal(pts_parse(&set, t, strlen(t), &d), VVS_OK);
+    vvs_pts_init(&set, big, VVS_MAX_VIEWS + 1);
+    assert_int_equal(vvs_pts_parse(&set, t, strlen(t), &d), VVS_OK);
     assert_int_equal(set.nviews, VVS_MAX_VIEWS);
     free(t);
     t = make_text(VVS_MAX_VIEWS + 1, 1);
-    pts_init(&set, big, VVS_MAX_VIEWS + 1);
-    assert_int_equal(pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
+    vvs_pts_init(&set, big, VVS_MAX_VIEWS + 1);
+    assert_int_equal(vvs_pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
     /* header 2 lines, then 2 lines per view: the extra view's line */
     assert_int_equal(d.line, 2 + 2 * VVS_MAX_VIEWS + 1);
     assert_non_null(strstr(d.msg, "VVS_MAX_VIEWS"));
@@ -155,18 +155,18 @@ static void test_capacity_points(void **state)
 {
     static vvs_point big[VVS_MAX_POINTS + 1];
     char *t;
-    diag d;
+    vvs_diag d;
     (void)state;
     t = make_text(1, VVS_MAX_POINTS + 1);
-    pts_init(&set, big, VVS_MAX_POINTS + 1);
-    assert_int_equal(pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
+    vvs_pts_init(&set, big, VVS_MAX_POINTS + 1);
+    assert_int_equal(vvs_pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
     assert_int_equal(d.line, 3 + VVS_MAX_POINTS + 1);
     assert_non_null(strstr(d.msg, "VVS_MAX_POINTS"));
     free(t);
     /* the caller's storage is a limit too */
     t = make_text(2, 3);
-    pts_init(&set, big, 5);
-    assert_int_equal(pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
+    vvs_pts_init(&set, big, 5);
+    assert_int_equal(vvs_pts_parse(&set, t, strlen(t), &d), VVS_ERR_CAPACITY);
     assert_int_equal(d.line, 10);
     assert_non_null(strstr(d.msg, "storage"));
     free(t);
@@ -188,15 +188,15 @@ static void test_accepts(void **state)
                        "1e-3 -2E-3 +0.5 -1 .5\n"
                        "0 0 0 0. 5.\n"
                        "0 0 0 3 4"; /* no final newline */
-    diag d;
-    const pts_view *v;
+    vvs_diag d;
+    const vvs_pts_view *v;
     (void)state;
     assert_int_equal(parse(text, &d), VVS_OK);
     assert_int_equal(set.width, 1280);
     assert_int_equal(set.height, 960);
     assert_int_equal(set.nviews, 2);
     assert_int_equal(set.npts, 5);
-    v = pts_find(&set, "left01");
+    v = vvs_pts_find(&set, "left01");
     assert_non_null(v);
     assert_string_equal(v->name, "left01");
     assert_int_equal(v->line, 5);
@@ -205,7 +205,7 @@ static void test_accepts(void **state)
     assert_true(v->guess[0] == VVS_R(0.01) && v->guess[1] == VVS_R(-0.02) &&
                 v->guess[2] == VVS_R(0.5) && v->guess[4] == VVS_R(0.2));
     assert_true(set.pts[1].obj.x == VVS_R(0.025) && set.pts[1].img.y == VVS_R(95.02));
-    v = pts_find(&set, "left02");
+    v = vvs_pts_find(&set, "left02");
     assert_non_null(v);
     assert_false(v->has_guess);
     assert_int_equal(v->first, 2);
@@ -214,13 +214,13 @@ static void test_accepts(void **state)
                 set.pts[2].obj.z == VVS_R(0.5) && set.pts[2].img.x == VVS_R(-1.0) &&
                 set.pts[2].img.y == VVS_R(0.5));
     assert_true(set.pts[4].img.x == VVS_R(3.0) && set.pts[4].img.y == VVS_R(4.0));
-    assert_null(pts_find(&set, "left03"));
+    assert_null(vvs_pts_find(&set, "left03"));
 }
 
 /* --- round trip ------------------------------------------------------- */
 
 static vvs_point rt_pool[64];
-static pts_set rt_back;
+static vvs_pts_set rt_back;
 
 static void test_round_trip(void **state)
 {
@@ -228,7 +228,7 @@ static void test_round_trip(void **state)
     vvs_point a[3], b[2];
     vvs_real g[6] = {VVS_R(0.1), VVS_R(-0.2), VVS_R(0.3333333333333333), VVS_R(1e-9),
                      VVS_R(-3.1), VVS_R(2.7182818284590451)};
-    diag d;
+    vvs_diag d;
     FILE *f;
     char *buf;
     long len;
@@ -243,20 +243,20 @@ static void test_round_trip(void **state)
     }
     b[0] = a[2];
     b[1] = a[0];
-    pts_init(&set, pool, POOL);
+    vvs_pts_init(&set, pool, POOL);
     set.width = 640;
     set.height = 480;
-    assert_int_equal(pts_add_view(&set, "cam_0", g, a, 3, &d), VVS_OK);
-    assert_int_equal(pts_add_view(&set, "cam/1:x", NULL, b, 2, &d), VVS_OK);
+    assert_int_equal(vvs_pts_add_view(&set, "cam_0", g, a, 3, &d), VVS_OK);
+    assert_int_equal(vvs_pts_add_view(&set, "cam/1:x", NULL, b, 2, &d), VVS_OK);
     /* builder refuses what the reader would */
-    assert_int_equal(pts_add_view(&set, "cam_0", NULL, b, 2, &d), VVS_ERR_INVALID);
-    assert_int_equal(pts_add_view(&set, "has space", NULL, b, 2, &d), VVS_ERR_INVALID);
-    assert_int_equal(pts_add_view(&set, "empty", NULL, b, 0, &d), VVS_ERR_INVALID);
+    assert_int_equal(vvs_pts_add_view(&set, "cam_0", NULL, b, 2, &d), VVS_ERR_INVALID);
+    assert_int_equal(vvs_pts_add_view(&set, "has space", NULL, b, 2, &d), VVS_ERR_INVALID);
+    assert_int_equal(vvs_pts_add_view(&set, "empty", NULL, b, 0, &d), VVS_ERR_INVALID);
     assert_int_equal(set.nviews, 2);
 
     f = tmpfile();
     assert_non_null(f);
-    assert_int_equal(pts_write(f, &set), VVS_OK);
+    assert_int_equal(vvs_pts_write(f, &set), VVS_OK);
     len = ftell(f);
     assert_true(len > 0);
     rewind(f);
@@ -265,8 +265,8 @@ static void test_round_trip(void **state)
     assert_int_equal(fread(buf, 1, (size_t)len, f), (size_t)len);
     fclose(f);
 
-    pts_init(&rt_back, rt_pool, 64);
-    assert_int_equal(pts_parse(&rt_back, buf, (size_t)len, &d), VVS_OK);
+    vvs_pts_init(&rt_back, rt_pool, 64);
+    assert_int_equal(vvs_pts_parse(&rt_back, buf, (size_t)len, &d), VVS_OK);
     free(buf);
     assert_int_equal(rt_back.width, 640);
     assert_int_equal(rt_back.height, 480);
@@ -285,7 +285,7 @@ static void test_write_file_atomic(void **state)
     char path[512];
     const char *dir = getenv("VVS_BUILDDIR");
     vvs_point a[1] = {{{VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)}, {VVS_R(1.0), VVS_R(2.0)}}};
-    diag d;
+    vvs_diag d;
     FILE *f;
     char line[64];
     (void)state;
@@ -294,8 +294,8 @@ static void test_write_file_atomic(void **state)
     assert_non_null(f);
     fputs("old\n", f);
     fclose(f);
-    pts_init(&set, pool, POOL);
-    assert_int_equal(pts_write_file(path, &set, &d), VVS_ERR_INVALID); /* no views */
+    vvs_pts_init(&set, pool, POOL);
+    assert_int_equal(vvs_pts_write_file(path, &set, &d), VVS_ERR_INVALID); /* no views */
     f = fopen(path, "r");
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
@@ -303,14 +303,14 @@ static void test_write_file_atomic(void **state)
     assert_string_equal(line, "old\n");
     set.width = 10;
     set.height = 10;
-    assert_int_equal(pts_add_view(&set, "v", NULL, a, 1, &d), VVS_OK);
-    assert_int_equal(pts_write_file(path, &set, &d), VVS_OK);
-    pts_init(&rt_back, rt_pool, 64);
-    assert_int_equal(pts_read(&rt_back, path, &d), VVS_OK);
+    assert_int_equal(vvs_pts_add_view(&set, "v", NULL, a, 1, &d), VVS_OK);
+    assert_int_equal(vvs_pts_write_file(path, &set, &d), VVS_OK);
+    vvs_pts_init(&rt_back, rt_pool, 64);
+    assert_int_equal(vvs_pts_read(&rt_back, path, &d), VVS_OK);
     assert_int_equal(rt_back.npts, 1);
     remove(path);
-    assert_int_equal(pts_read(&rt_back, "/nonexistent/dir/x.pts", &d), VVS_ERR_IO);
-    assert_int_equal(pts_write_file("/nonexistent/dir/x.pts", &set, &d), VVS_ERR_IO);
+    assert_int_equal(vvs_pts_read(&rt_back, "/nonexistent/dir/x.pts", &d), VVS_ERR_IO);
+    assert_int_equal(vvs_pts_write_file("/nonexistent/dir/x.pts", &set, &d), VVS_ERR_IO);
 }
 
 int main(void)

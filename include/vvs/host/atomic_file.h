@@ -1,4 +1,4 @@
-/* atomic_file.h - write an output file so that it appears whole or not at all.
+/* vvs/host/atomic_file.h - write an output file so that it appears whole or not at all.
  *
  * What happens depends on what stat(2) finds at the path when it is opened:
  *  - a regular file or nothing: the data go to a temporary file in the same
@@ -8,7 +8,7 @@
  *    removes it.  A failed run never leaves a partial or empty file and
  *    never clobbers an existing one.
  *  - a symbolic link to a regular file, or a dangling one: the chain is
- *    followed (at most ATOMIC_MAX_LINKS hops) and its final target is
+ *    followed (at most VVS_ATOMIC_MAX_LINKS hops) and its final target is
  *    replaced or created as above, so the link stays a link.  (/dev/stdout
  *    redirected to a file thus replaces that file; "-" writes into it.)
  *  - a character or block device or a FIFO, directly or through links
@@ -20,47 +20,47 @@
  *    open.  (A file named "-" is "./-".)
  *  - a directory or a socket: an error at open, nothing is created.
  */
-#ifndef VVS_ATOMIC_FILE_H
-#define VVS_ATOMIC_FILE_H
+#ifndef VVS_HOST_ATOMIC_FILE_H
+#define VVS_HOST_ATOMIC_FILE_H
 
 #include <stdio.h>
-#include "diag.h"
+#include "vvs/host/diag.h"
 #include "vvs/error.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define ATOMIC_PATH_MAX 4096
-#define ATOMIC_MAX_LINKS 40 /* symbolic links followed, as Linux's MAXSYMLINKS */
+#define VVS_ATOMIC_PATH_MAX 4096
+#define VVS_ATOMIC_MAX_LINKS 40 /* symbolic links followed, as Linux's MAXSYMLINKS */
 
-typedef enum atomic_kind {
-    ATOMIC_REPLACE, /* temporary file renamed over the target */
-    ATOMIC_THROUGH, /* device or FIFO, written in place */
-    ATOMIC_STDOUT   /* "-" */
-} atomic_kind;
+typedef enum vvs_atomic_kind {
+    VVS_ATOMIC_REPLACE, /* temporary file renamed over the target */
+    VVS_ATOMIC_THROUGH, /* device or FIFO, written in place */
+    VVS_ATOMIC_STDOUT   /* "-" */
+} vvs_atomic_kind;
 
-typedef struct atomic_file {
+typedef struct vvs_atomic_file {
     FILE *f;                        /* write here between open and commit */
-    atomic_kind kind;
-    char path[ATOMIC_PATH_MAX];     /* as given (for messages) */
-    char target[ATOMIC_PATH_MAX];   /* where the data go: path with links followed */
-    char tmp[ATOMIC_PATH_MAX + 32]; /* temporary next to target; "" if none */
-} atomic_file;
+    vvs_atomic_kind kind;
+    char path[VVS_ATOMIC_PATH_MAX];     /* as given (for messages) */
+    char target[VVS_ATOMIC_PATH_MAX];   /* where the data go: path with links followed */
+    char tmp[VVS_ATOMIC_PATH_MAX + 32]; /* temporary next to target; "" if none */
+} vvs_atomic_file;
 
 /* Get ready to write path (see above).  VVS_ERR_INVALID for an empty or too
  * long path, VVS_ERR_IO (d says why) when it cannot be written. */
-vvs_err atomic_open(atomic_file *af, const char *path, diag *d);
+vvs_err vvs_atomic_open(vvs_atomic_file *af, const char *path, vvs_diag *d);
 
-/* Flush, sync and (for ATOMIC_REPLACE) rename over the target.  On failure a
+/* Flush, sync and (for VVS_ATOMIC_REPLACE) rename over the target.  On failure a
  * temporary file is removed and a replaced target is left as it was. */
-vvs_err atomic_commit(atomic_file *af, diag *d);
+vvs_err vvs_atomic_commit(vvs_atomic_file *af, vvs_diag *d);
 
 /* Discard: close, and remove a temporary file (safe after a failed open). */
-void atomic_abort(atomic_file *af);
+void vvs_atomic_abort(vvs_atomic_file *af);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* VVS_ATOMIC_FILE_H */
+#endif /* VVS_HOST_ATOMIC_FILE_H */

@@ -1,4 +1,4 @@
-/* camfile.h - camera files: OpenCV FileStorage YAML (host side).
+/* vvs/host/camfile.h - camera files: OpenCV FileStorage YAML (host side).
  *
  * Written (and read back) layout:
  *
@@ -38,37 +38,37 @@
  * camera_matrix with skew is refused.  With vvs_model the camera_matrix
  * (and, for brown, the distortion) must agree with vvs_params.
  */
-#ifndef VVS_CAMFILE_H
-#define VVS_CAMFILE_H
+#ifndef VVS_HOST_CAMFILE_H
+#define VVS_HOST_CAMFILE_H
 
 #include <stdio.h>
 #include "vvs.h"
-#include "diag.h"
+#include "vvs/host/diag.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define CAMFILE_MAX_SIDE 1000000 /* pixels: larger image sizes are refused */
+#define VVS_CAMFILE_MAX_SIDE 1000000 /* pixels: larger image sizes are refused */
 
 /* Parse text[len].  *cam receives model, p and width/height (0 when the file
  * has no image size).  avg_err (may be NULL) receives avg_reprojection_error
  * or -1 when absent.  VVS_ERR_PARSE / VVS_ERR_NONFINITE /
  * VVS_ERR_UNSUPPORTED with d->line and d->msg on failure; *cam untouched. */
-vvs_err camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, diag *d);
+vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, vvs_diag *d);
 
 /* Read and parse a file ("-" is stdin). */
-vvs_err camfile_read(const char *path, vvs_camera *cam, double *avg_err, diag *d);
+vvs_err vvs_camfile_read(const char *path, vvs_camera *cam, double *avg_err, vvs_diag *d);
 
 /* Write the layout above to f.  avg_err < 0 (or non-finite) omits the key.
  * VVS_ERR_INVALID for a camera vvs_camera_check refuses. */
-vvs_err camfile_write(FILE *f, const vvs_camera *cam, double avg_err);
+vvs_err vvs_camfile_write(FILE *f, const vvs_camera *cam, double avg_err);
 
 /* Write to path atomically: on any failure nothing is written. */
-vvs_err camfile_write_file(const char *path, const vvs_camera *cam, double avg_err, diag *d);
+vvs_err vvs_camfile_write_file(const char *path, const vvs_camera *cam, double avg_err, vvs_diag *d);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* VVS_CAMFILE_H */
+#endif /* VVS_HOST_CAMFILE_H */

@@ -1,4 +1,4 @@
-/* pts.h - reader and writer of point-correspondence files (.pts).
+/* vvs/host/pts.h - reader and writer of point-correspondence files (.pts).
  *
  * Format: /work/shared/formats/points.md (README "Point files").  In short:
  *
@@ -16,69 +16,69 @@
  * VVS_MAX_POINTS, more points in all than the caller's storage.  Nothing is
  * ever dropped silently.
  *
- * Memory: a pts_set holds the per-view table (VVS_MAX_VIEWS entries) and
+ * Memory: a vvs_pts_set holds the per-view table (VVS_MAX_VIEWS entries) and
  * points into caller storage shared by all views, so a set can live in
  * static memory and the caller picks the total capacity.
  */
-#ifndef VVS_PTS_H
-#define VVS_PTS_H
+#ifndef VVS_HOST_PTS_H
+#define VVS_HOST_PTS_H
 
 #include <stdio.h>
 #include "vvs.h"
-#include "diag.h"
+#include "vvs/host/diag.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define PTS_NAME_MAX 64           /* bytes of a view name, terminator included */
-#define PTS_MAX_IMAGE_SIDE 1000000 /* pixels: larger image sizes are refused */
+#define VVS_PTS_NAME_MAX 64           /* bytes of a view name, terminator included */
+#define VVS_PTS_MAX_IMAGE_SIDE 1000000 /* pixels: larger image sizes are refused */
 
-typedef struct pts_view {
-    char name[PTS_NAME_MAX];
-    int32_t first;     /* index of the first point in pts_set.pts */
+typedef struct vvs_pts_view {
+    char name[VVS_PTS_NAME_MAX];
+    int32_t first;     /* index of the first point in vvs_pts_set.pts */
     int32_t n;         /* points of this view */
     int32_t line;      /* line of the `view` directive, 0 if not read from text */
     int32_t has_guess; /* nonzero: guess[] holds the `guess` line */
     vvs_real guess[6]; /* cMo as [tx ty tz rx ry rz]: metres, radians */
-} pts_view;
+} vvs_pts_view;
 
-typedef struct pts_set {
+typedef struct vvs_pts_set {
     int32_t width, height; /* pixels (the `image` line) */
     int32_t nviews;
-    pts_view views[VVS_MAX_VIEWS];
+    vvs_pts_view views[VVS_MAX_VIEWS];
     vvs_point *pts; /* caller storage: every view's points, view after view */
     int32_t npts;   /* points stored */
     int32_t cap;    /* capacity of pts */
-} pts_set;
+} vvs_pts_set;
 
 /* Empty set over caller storage pts[cap] (cap >= 0). */
-void pts_init(pts_set *s, vvs_point *storage, int32_t cap);
+void vvs_pts_init(vvs_pts_set *s, vvs_point *storage, int32_t cap);
 
 /* Parse text[len] (need not be NUL-terminated) into s, which must be freshly
  * initialised.  VVS_OK, or VVS_ERR_PARSE / VVS_ERR_NONFINITE /
  * VVS_ERR_CAPACITY with d->line and d->msg set. */
-vvs_err pts_parse(pts_set *s, const char *text, size_t len, diag *d);
+vvs_err vvs_pts_parse(vvs_pts_set *s, const char *text, size_t len, vvs_diag *d);
 
 /* Read a file ("-" is stdin) and parse it. */
-vvs_err pts_read(pts_set *s, const char *path, diag *d);
+vvs_err vvs_pts_read(vvs_pts_set *s, const char *path, vvs_diag *d);
 
 /* Append a view (generators, tests).  guess may be NULL.  Refuses an invalid
  * or duplicate name, non-finite values, n < 1 and exceeded capacities. */
-vvs_err pts_add_view(pts_set *s, const char *name, const vvs_real guess[6],
-                     const vvs_point *pts, int32_t n, diag *d);
+vvs_err vvs_pts_add_view(vvs_pts_set *s, const char *name, const vvs_real guess[6],
+                     const vvs_point *pts, int32_t n, vvs_diag *d);
 
 /* The view table entry of a name, NULL if none. */
-const pts_view *pts_find(const pts_set *s, const char *name);
+const vvs_pts_view *vvs_pts_find(const vvs_pts_set *s, const char *name);
 
 /* Write s in the .pts format, numbers with %.17g (a double round-trips). */
-vvs_err pts_write(FILE *f, const pts_set *s);
+vvs_err vvs_pts_write(FILE *f, const vvs_pts_set *s);
 
 /* Write s to path atomically: the file appears whole or not at all. */
-vvs_err pts_write_file(const char *path, const pts_set *s, diag *d);
+vvs_err vvs_pts_write_file(const char *path, const vvs_pts_set *s, vvs_diag *d);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* VVS_PTS_H */
+#endif /* VVS_HOST_PTS_H */

@@ -1,4 +1,4 @@
-/* targetspec.h - calibration targets named on the command line (host side).
+/* vvs/host/targetspec.h - calibration targets named on the command line (host side).
  *
  *   chessboard:COLSxROWS:SQUARE          inner corners, square side
  *   circles:COLSxROWS:SPACING[:RADIUS]   symmetric grid of discs
@@ -11,35 +11,35 @@
  * Everything vvs_target_check refuses is refused here with a message, and
  * so is a length of 2 m or more (a forgotten unit: "25" for 25 mm).
  */
-#ifndef VVS_TARGETSPEC_H
-#define VVS_TARGETSPEC_H
+#ifndef VVS_HOST_TARGETSPEC_H
+#define VVS_HOST_TARGETSPEC_H
 
 #include <stddef.h>
 #include "vvs.h"
 #include "vvs/target.h"
-#include "diag.h"
+#include "vvs/host/diag.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define TARGETSPEC_MAX_LEN 128 /* bytes of a formatted spec, terminator included */
+#define VVS_TARGETSPEC_MAX_LEN 128 /* bytes of a formatted spec, terminator included */
 
 /* Parse spec into *t (untouched on failure).  VVS_OK, or VVS_ERR_PARSE /
  * VVS_ERR_INVALID / VVS_ERR_CAPACITY with d->msg saying what is wrong
  * (d->line is 0). */
-vvs_err targetspec_parse(const char *spec, vvs_target *t, diag *d);
+vvs_err vvs_targetspec_parse(const char *spec, vvs_target *t, vvs_diag *d);
 
 /* The spec of t ("chessboard:9x6:0.025") into buf[cap]; VVS_ERR_CAPACITY
  * when it does not fit, VVS_ERR_INVALID for a target vvs_target_check
  * refuses. */
-vvs_err targetspec_format(const vvs_target *t, char *buf, size_t cap);
+vvs_err vvs_targetspec_format(const vvs_target *t, char *buf, size_t cap);
 
 /* "chessboard", "circles", "acircles"; "?" for another value. */
-const char *targetspec_type_name(vvs_target_type type);
+const char *vvs_targetspec_type_name(vvs_target_type type);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* VVS_TARGETSPEC_H */
+#endif /* VVS_HOST_TARGETSPEC_H */
