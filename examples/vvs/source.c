@@ -425,7 +425,7 @@ vvs_err src_next(src_frame *f, int32_t timeout_ms, vvs_diag *d)
             S.height = S.img.height;
         } else if (S.img.width != S.width || S.img.height != S.height) {
             vvs_diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)S.img.width,
-                     (int)S.img.height, (int)S.width, (int)S.height);
+                         (int)S.img.height, (int)S.width, (int)S.height);
             return VVS_ERR_UNSUPPORTED;
         }
         f->image = vvs_grey_image_view(&S.img);

@@ -117,7 +117,7 @@ static vvs_err open_through(vvs_atomic_file *af, const struct stat *st, vvs_diag
 static vvs_err refuse(const vvs_atomic_file *af, mode_t m, vvs_diag *d)
 {
     vvs_diag_set(d, 0, "%s: is a %s, not a file to write", af->path,
-             S_ISDIR(m) ? "directory" : S_ISSOCK(m) ? "socket" : "special file");
+                 S_ISDIR(m) ? "directory" : S_ISSOCK(m) ? "socket" : "special file");
     return VVS_ERR_IO;
 }
 

@@ -180,14 +180,14 @@ static vvs_err unexpected(const ytok *t, const char *key, const char *want, vvs_
         vvs_diag_set(d, t->line, "%s: expected %s, found the end of the entry", key, want);
     else
         vvs_diag_set(d, t->line, "%s: expected %s, found %s '%.*s'", key, want, tdesc(t->type),
-                 tlen(t), t->s);
+                     tlen(t), t->s);
     return VVS_ERR_PARSE;
 }
 
 static vvs_err bad_number(const ytok *t, const char *key, vvs_num_status st, vvs_diag *d)
 {
     vvs_diag_set(d, t->line, "%s: %s '%.*s'", key,
-             st == VVS_NUM_NONFINITE ? "non-finite number" : "malformed number", tlen(t), t->s);
+                 st == VVS_NUM_NONFINITE ? "non-finite number" : "malformed number", tlen(t), t->s);
     return st == VVS_NUM_NONFINITE ? VVS_ERR_NONFINITE : VVS_ERR_PARSE;
 }
 
@@ -224,7 +224,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
     if (t.type == Y_TAG) {
         if (!tok_eq(&t, "!!opencv-matrix")) {
             vvs_diag_set(d, t.line, "%s: unsupported tag '%.*s' (expected !!opencv-matrix)", key,
-                     tlen(&t), t.s);
+                         tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
         lex_next(x, &t);
@@ -258,7 +258,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
             st = vvs_num_parse_int(t.s, t.len, 0, 1000000, &v);
             if (st != VVS_NUM_OK) {
                 vvs_diag_set(d, t.line, "%s: %.*s must be an integer in [0, 1000000], got '%.*s'",
-                         key, tlen(&k), k.s, tlen(&t), t.s);
+                             key, tlen(&k), k.s, tlen(&t), t.s);
                 return VVS_ERR_PARSE;
             }
             if (is_rows) {
@@ -278,7 +278,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
                 return unexpected(&t, key, "a dt value (d or f)", d);
             if (!tok_eq(&t, "d") && !tok_eq(&t, "f")) {
                 vvs_diag_set(d, t.line, "%s: unsupported dt '%.*s' (camera matrices are d or f, "
-                         "one channel)", key, tlen(&t), t.s);
+                             "one channel)", key, tlen(&t), t.s);
                 return VVS_ERR_UNSUPPORTED;
             }
             have_dt = 1;
@@ -315,7 +315,7 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
             lex_next(x, &t);
         } else {
             vvs_diag_set(d, k.line, "%s: unexpected key '%.*s' in a matrix (rows, cols, dt, data)",
-                     key, tlen(&k), k.s);
+                         key, tlen(&k), k.s);
             return VVS_ERR_PARSE;
         }
         if (flow) {
@@ -333,11 +333,11 @@ static vvs_err parse_matrix(ylex *x, const char *key, matrix *m, vvs_diag *d)
         rc = VVS_ERR_PARSE;
     } else if ((long)m->n != m->rows * m->cols) {
         vvs_diag_set(d, m->line, "%s: %ld x %ld matrix but %d data values", key, m->rows, m->cols,
-                 (int)m->n);
+                     (int)m->n);
         rc = VVS_ERR_PARSE;
     } else if (m->n > MAT_CAP) {
         vvs_diag_set(d, m->line, "%s: %ld x %ld is too large for a camera parameter", key, m->rows,
-                 m->cols);
+                     m->cols);
         rc = VVS_ERR_UNSUPPORTED;
     }
     return rc;
@@ -509,7 +509,7 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, vvs_diag *d)
                 if (k < K_COUNT) {
                     if (dc->e[k].line) {
                         vvs_diag_set(d, line, "duplicate key '%s' (first at line %d)", known_names[k],
-                                 (int)dc->e[k].line);
+                                     (int)dc->e[k].line);
                         return VVS_ERR_PARSE;
                     }
                     cur = &dc->e[k];
@@ -581,7 +581,7 @@ static vvs_err read_int_key(const doc *dc, int k, long *out, vvs_diag *d)
         return rc;
     if (vvs_num_parse_int(t.s, t.len, 1, VVS_CAMFILE_MAX_SIDE, out) != VVS_NUM_OK) {
         vvs_diag_set(d, t.line, "%s: expected an integer in [1, %d], got '%.*s'", known_names[k],
-                 VVS_CAMFILE_MAX_SIDE, tlen(&t), t.s);
+                     VVS_CAMFILE_MAX_SIDE, tlen(&t), t.s);
         return VVS_ERR_PARSE;
     }
     return VVS_OK;
@@ -649,7 +649,7 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
             return rc;
         if (!tok_eq(&t, "plumb_bob")) {
             vvs_diag_set(d, t.line, "distortion_model '%.*s' is not supported (only plumb_bob)",
-                     tlen(&t), t.s);
+                         tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
     }
@@ -666,7 +666,7 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
                 break;
         if (m == VVS_MODEL_COUNT) {
             vvs_diag_set(d, t.line, "vvs_model: unknown model '%.*s' (perspective, radial, weng, brown)",
-                     tlen(&t), t.s);
+                         tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
         model = (vvs_model)m;
@@ -686,7 +686,7 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
     }
     if (K.v[1] != 0.0) {
         vvs_diag_set(d, K.line, "camera_matrix: skew %.17g is not supported (vvs models have none)",
-                 K.v[1]);
+                     K.v[1]);
         return VVS_ERR_UNSUPPORTED;
     }
     if (K.v[3] != 0.0 || K.v[6] != 0.0 || K.v[7] != 0.0 || K.v[8] != 1.0) {
@@ -709,14 +709,14 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
             return rc;
         if (!is_vector(&D) || (D.n != 4 && D.n != 5 && D.n != 8 && D.n != 12 && D.n != 14)) {
             vvs_diag_set(d, D.line, "distortion_coefficients: expected a vector of 4, 5, 8, 12 or 14 "
-                     "entries, got %ld x %ld", D.rows, D.cols);
+                         "entries, got %ld x %ld", D.rows, D.cols);
             return VVS_ERR_PARSE;
         }
         for (i = 5; i < D.n; i++) {
             if (D.v[i] != 0.0) {
                 vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g is not supported "
-                         "(vvs's brown model has k1 k2 p1 p2 k3 only; OpenCV's rational, "
-                         "thin-prism and tilted terms must be zero)", cv_dist_names[i], D.v[i]);
+                             "(vvs's brown model has k1 k2 p1 p2 k3 only; OpenCV's rational, "
+                             "thin-prism and tilted terms must be zero)", cv_dist_names[i], D.v[i]);
                 return VVS_ERR_UNSUPPORTED;
             }
         }
@@ -739,13 +739,13 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
             return rc;
         if (!is_vector(&P) || P.n != np) {
             vvs_diag_set(d, P.line, "vvs_params: model %s has %d parameters, got %ld x %ld",
-                     vvs_model_name(model), np, P.rows, P.cols);
+                         vvs_model_name(model), np, P.rows, P.cols);
             return VVS_ERR_PARSE;
         }
         for (i = 0; i < 4; i++) {
             if (!close_enough(P.v[i], p[i])) {
                 vvs_diag_set(d, P.line, "vvs_params: %s = %.17g disagrees with camera_matrix (%.17g)",
-                         vvs_param_name(model, i), P.v[i], p[i]);
+                             vvs_param_name(model, i), P.v[i], p[i]);
                 return VVS_ERR_PARSE;
             }
         }
@@ -753,20 +753,20 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
             double want = model == VVS_MODEL_BROWN ? P.v[4 + i] : 0.0;
             if (model != VVS_MODEL_BROWN && D.v[i] != 0.0) {
                 vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g, but vvs_model %s keeps "
-                         "its distortion in vvs_params (OpenCV's fields must be zero)",
-                         cv_dist_names[i], D.v[i], vvs_model_name(model));
+                             "its distortion in vvs_params (OpenCV's fields must be zero)",
+                             cv_dist_names[i], D.v[i], vvs_model_name(model));
                 return VVS_ERR_PARSE;
             }
             if (!close_enough(D.v[i], want)) {
                 vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g disagrees with vvs_model "
-                         "%s / vvs_params (%.17g)", cv_dist_names[i], D.v[i],
-                         vvs_model_name(model), want);
+                             "%s / vvs_params (%.17g)", cv_dist_names[i], D.v[i],
+                             vvs_model_name(model), want);
                 return VVS_ERR_PARSE;
             }
         }
         if (model == VVS_MODEL_BROWN && D.n == 4 && P.v[VVS_P_K3] != 0.0) {
             vvs_diag_set(d, D.line, "distortion_coefficients: 4 entries but vvs_params has k3 = %.17g",
-                     P.v[VVS_P_K3]);
+                         P.v[VVS_P_K3]);
             return VVS_ERR_PARSE;
         }
         for (i = 0; i < np; i++)
@@ -783,7 +783,7 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
     for (i = 0; i < np; i++) {
         if (vvs_num_to_real(p[i], &c.p[i]) != VVS_NUM_OK) {
             vvs_diag_set(d, dc.e[have_model ? K_PARAMS : K_CAMERA].line,
-                     "%s = %.17g does not fit this build's real type", vvs_param_name(model, i), p[i]);
+                         "%s = %.17g does not fit this build's real type", vvs_param_name(model, i), p[i]);
             return VVS_ERR_NONFINITE;
         }
     }

@@ -276,7 +276,7 @@ static vvs_err decode_pnm(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
         c.i++; /* the single whitespace character after maxval */
         if (c.i > n || n - c.i < count * bps) {
             vvs_diag_set(d, 0, "truncated %s: %lu bytes of pixels expected, %lu present", fmt,
-                     (unsigned long)(count * bps), (unsigned long)(c.i > n ? 0 : n - c.i));
+                         (unsigned long)(count * bps), (unsigned long)(c.i > n ? 0 : n - c.i));
             return VVS_ERR_PARSE;
         }
     }
@@ -290,7 +290,7 @@ static vvs_err decode_pnm(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
                 if (next_uint(&c, maxval, idx + 1 == count, &s[k]) != 0) {
                     dest_drop(out);
                     vvs_diag_set(d, 0, "malformed %s: sample %lu is not a number in [0, %lu]", fmt,
-                             (unsigned long)idx, (unsigned long)maxval);
+                                 (unsigned long)idx, (unsigned long)maxval);
                     return VVS_ERR_PARSE;
                 }
             } else {
@@ -299,7 +299,7 @@ static vvs_err decode_pnm(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
                 if (s[k] > maxval) {
                     dest_drop(out);
                     vvs_diag_set(d, 0, "malformed %s: sample %lu is above maxval %lu", fmt,
-                             (unsigned long)idx, (unsigned long)maxval);
+                                 (unsigned long)idx, (unsigned long)maxval);
                     return VVS_ERR_PARSE;
                 }
             }
@@ -385,7 +385,7 @@ static vvs_err decode_png(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
      * byte: a smaller file cannot hold the size its header claims */
     if ((size_t)im.width * (size_t)im.height / 1032u > n) {
         vvs_diag_set(d, 0, "truncated PNG: %lux%lu pixels in %lu bytes", (unsigned long)im.width,
-                 (unsigned long)im.height, (unsigned long)n);
+                     (unsigned long)im.height, (unsigned long)n);
         png_image_free(&im);
         return VVS_ERR_PARSE;
     }
@@ -430,7 +430,7 @@ static vvs_err decode(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
 #endif
     case VVS_IMGFILE_UNKNOWN:
         vvs_diag_set(d, 0, "not an image this tool reads (unrecognised format; it reads %s)",
-                 vvs_imgfile_readable_list());
+                     vvs_imgfile_readable_list());
         return VVS_ERR_UNSUPPORTED;
     default:
         if (f == VVS_IMGFILE_JPEG || f == VVS_IMGFILE_PNG)
@@ -440,7 +440,7 @@ static vvs_err decode(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
                      vvs_imgfile_readable_list(), f == VVS_IMGFILE_JPEG ? "libturbojpeg0-dev" : "libpng-dev");
         else
             vvs_diag_set(d, 0, "unsupported image format %s (this tool reads %s)",
-                     vvs_imgfile_format_name(f), vvs_imgfile_readable_list());
+                         vvs_imgfile_format_name(f), vvs_imgfile_readable_list());
         return VVS_ERR_UNSUPPORTED;
     }
 }
@@ -590,7 +590,7 @@ vvs_err vvs_imgfile_write(const char *path, const vvs_image *img, const char *co
     vvs_diag_clear(d);
     if (!vvs_imgfile_format_readable(f)) {
         vvs_diag_set(d, 0, "cannot write %s: this tool was built without %s", vvs_imgfile_format_name(f),
-                 f == VVS_IMGFILE_PNG ? "libpng" : "libturbojpeg");
+                     f == VVS_IMGFILE_PNG ? "libpng" : "libturbojpeg");
         return VVS_ERR_UNSUPPORTED;
     }
 #if defined(VVS_WITH_PNG) || defined(VVS_WITH_TURBOJPEG)

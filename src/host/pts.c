@@ -134,7 +134,7 @@ static vvs_err add_point(vvs_pts_set *s, const vvs_point *p, int32_t line, vvs_d
     vvs_pts_view *v = &s->views[s->nviews - 1];
     if (v->n >= VVS_MAX_POINTS) {
         vvs_diag_set(d, line, "view '%s' has more than %d points (VVS_MAX_POINTS of this build)",
-                 v->name, VVS_MAX_POINTS);
+                     v->name, VVS_MAX_POINTS);
         return VVS_ERR_CAPACITY;
     }
     if (s->npts >= s->cap) {
@@ -174,7 +174,7 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
             }
             if (!tok_is(&t[1], "1")) {
                 vvs_diag_set(d, line, "unsupported version '%.*s' (this reader knows 'vvs-points 1')",
-                         (int)(t[1].len > 32 ? 32 : t[1].len), t[1].s);
+                             (int)(t[1].len > 32 ? 32 : t[1].len), t[1].s);
                 return VVS_ERR_UNSUPPORTED;
             }
             *have_magic = 1;
@@ -245,7 +245,7 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
             vvs_num_status st = vvs_num_parse_real(t[i + 1].s, t[i + 1].len, &g[i]);
             if (st != VVS_NUM_OK) {
                 vvs_diag_set(d, line, "guess field %d: %s '%.*s'", i + 1, num_msg(st),
-                         (int)(t[i + 1].len > 32 ? 32 : t[i + 1].len), t[i + 1].s);
+                             (int)(t[i + 1].len > 32 ? 32 : t[i + 1].len), t[i + 1].s);
                 return num_err(st);
             }
         }
@@ -264,7 +264,7 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
                 vvs_diag_set(d, line, "magic line repeated");
             else
                 vvs_diag_set(d, line, "unknown directive '%.*s' (expected image, view, guess or X Y Z u v)",
-                         (int)(t[0].len > 32 ? 32 : t[0].len), t[0].s);
+                             (int)(t[0].len > 32 ? 32 : t[0].len), t[0].s);
             return VVS_ERR_PARSE;
         }
         if (s->nviews == 0) {
@@ -279,7 +279,7 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
             vvs_num_status st = vvs_num_parse_real(t[i].s, t[i].len, &f[i]);
             if (st != VVS_NUM_OK) {
                 vvs_diag_set(d, line, "field %d: %s '%.*s'", i + 1, num_msg(st),
-                         (int)(t[i].len > 32 ? 32 : t[i].len), t[i].s);
+                             (int)(t[i].len > 32 ? 32 : t[i].len), t[i].s);
                 return num_err(st);
             }
         }
@@ -375,7 +375,7 @@ static int point_finite(const vvs_point *p)
 }
 
 vvs_err vvs_pts_add_view(vvs_pts_set *s, const char *name, const vvs_real guess[6],
-                     const vvs_point *pts, int32_t n, vvs_diag *d)
+                         const vvs_point *pts, int32_t n, vvs_diag *d)
 {
     int32_t i;
     vvs_err rc;

@@ -66,7 +66,7 @@ vvs_err vvs_pts_read(vvs_pts_set *s, const char *path, vvs_diag *d);
 /* Append a view (generators, tests).  guess may be NULL.  Refuses an invalid
  * or duplicate name, non-finite values, n < 1 and exceeded capacities. */
 vvs_err vvs_pts_add_view(vvs_pts_set *s, const char *name, const vvs_real guess[6],
-                     const vvs_point *pts, int32_t n, vvs_diag *d);
+                         const vvs_point *pts, int32_t n, vvs_diag *d);
 
 /* The view table entry of a name, NULL if none. */
 const vvs_pts_view *vvs_pts_find(const vvs_pts_set *s, const char *name);
