@@ -23,7 +23,8 @@ static int follow(vvs_atomic_file *af, const char *link, size_t n)
 
 static vvs_err lost(const vvs_atomic_file *af, vvs_diag *d)
 {
-    vvs_diag_set(d, 0, "%s: its symbolic links do not lead to a file that can be replaced", af->path);
+    vvs_diag_set(d, 0, "%s: its symbolic links do not lead to a file that can be replaced",
+                 af->path);
     return VVS_ERR_IO;
 }
 
@@ -161,7 +162,8 @@ static int synced(const vvs_atomic_file *af)
 {
     if (fsync(fileno(af->f)) == 0)
         return 1;
-    return af->kind == VVS_ATOMIC_THROUGH && (errno == EINVAL || errno == EROFS || errno == ENOTSUP);
+    return af->kind == VVS_ATOMIC_THROUGH &&
+           (errno == EINVAL || errno == EROFS || errno == ENOTSUP);
 }
 
 /* Flush, sync and close af->f (NULL afterwards); 0 when all went well, else

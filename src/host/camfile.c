@@ -368,8 +368,8 @@ static const char *scan_flow(const char *p, const char *end, int *depth)
         char c = *p;
         if (c == '#' && (prev == ' ' || prev == '\t'))
             break;
-        if ((c == '"' || c == '\'') &&
-            (prev == ' ' || prev == '\t' || prev == '[' || prev == '{' || prev == ',' || prev == ':')) {
+        if ((c == '"' || c == '\'') && (prev == ' ' || prev == '\t' || prev == '[' || prev == '{' ||
+                                        prev == ',' || prev == ':')) {
             const char *q = p + 1;
             while (q < end) {
                 if (c == '"' && *q == '\\' && q + 1 < end) {
@@ -508,8 +508,8 @@ static vvs_err split_doc(const char *text, size_t len, doc *dc, vvs_diag *d)
                 }
                 if (k < K_COUNT) {
                     if (dc->e[k].line) {
-                        vvs_diag_set(d, line, "duplicate key '%s' (first at line %d)", known_names[k],
-                                     (int)dc->e[k].line);
+                        vvs_diag_set(d, line, "duplicate key '%s' (first at line %d)",
+                                     known_names[k], (int)dc->e[k].line);
                         return VVS_ERR_PARSE;
                     }
                     cur = &dc->e[k];
@@ -601,7 +601,8 @@ static int is_vector(const matrix *m)
     return m->rows == 1 || m->cols == 1;
 }
 
-vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, vvs_diag *d)
+vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err,
+                          vvs_diag *d)
 {
     doc dc;
     vvs_camera c;
@@ -624,7 +625,8 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
     if (dc.e[K_HEIGHT].line && (rc = read_int_key(&dc, K_HEIGHT, &h, d)) != VVS_OK)
         return rc;
     if ((w == 0) != (h == 0)) {
-        vvs_diag_set(d, dc.e[w ? K_WIDTH : K_HEIGHT].line, "image_width and image_height go together");
+        vvs_diag_set(d, dc.e[w ? K_WIDTH : K_HEIGHT].line,
+                     "image_width and image_height go together");
         return VVS_ERR_PARSE;
     }
     if (dc.e[K_AVG].line) {
@@ -665,7 +667,8 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
             if (tok_eq(&t, vvs_model_name((vvs_model)m)))
                 break;
         if (m == VVS_MODEL_COUNT) {
-            vvs_diag_set(d, t.line, "vvs_model: unknown model '%.*s' (perspective, radial, weng, brown)",
+            vvs_diag_set(d, t.line,
+                         "vvs_model: unknown model '%.*s' (perspective, radial, weng, brown)",
                          tlen(&t), t.s);
             return VVS_ERR_UNSUPPORTED;
         }
@@ -708,8 +711,10 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
         if (rc != VVS_OK)
             return rc;
         if (!is_vector(&D) || (D.n != 4 && D.n != 5 && D.n != 8 && D.n != 12 && D.n != 14)) {
-            vvs_diag_set(d, D.line, "distortion_coefficients: expected a vector of 4, 5, 8, 12 or 14 "
-                         "entries, got %ld x %ld", D.rows, D.cols);
+            vvs_diag_set(d, D.line,
+                         "distortion_coefficients: expected a vector of 4, 5, 8, 12 or 14 "
+                         "entries, got %ld x %ld",
+                         D.rows, D.cols);
             return VVS_ERR_PARSE;
         }
         for (i = 5; i < D.n; i++) {
@@ -744,7 +749,8 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
         }
         for (i = 0; i < 4; i++) {
             if (!close_enough(P.v[i], p[i])) {
-                vvs_diag_set(d, P.line, "vvs_params: %s = %.17g disagrees with camera_matrix (%.17g)",
+                vvs_diag_set(d, P.line,
+                             "vvs_params: %s = %.17g disagrees with camera_matrix (%.17g)",
                              vvs_param_name(model, i), P.v[i], p[i]);
                 return VVS_ERR_PARSE;
             }
@@ -752,20 +758,23 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
         for (i = 0; i < 5 && i < D.n; i++) {
             double want = model == VVS_MODEL_BROWN ? P.v[4 + i] : 0.0;
             if (model != VVS_MODEL_BROWN && D.v[i] != 0.0) {
-                vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g, but vvs_model %s keeps "
+                vvs_diag_set(d, D.line,
+                             "distortion_coefficients: %s = %.17g, but vvs_model %s keeps "
                              "its distortion in vvs_params (OpenCV's fields must be zero)",
                              cv_dist_names[i], D.v[i], vvs_model_name(model));
                 return VVS_ERR_PARSE;
             }
             if (!close_enough(D.v[i], want)) {
-                vvs_diag_set(d, D.line, "distortion_coefficients: %s = %.17g disagrees with vvs_model "
-                             "%s / vvs_params (%.17g)", cv_dist_names[i], D.v[i],
-                             vvs_model_name(model), want);
+                vvs_diag_set(d, D.line,
+                             "distortion_coefficients: %s = %.17g disagrees with vvs_model "
+                             "%s / vvs_params (%.17g)",
+                             cv_dist_names[i], D.v[i], vvs_model_name(model), want);
                 return VVS_ERR_PARSE;
             }
         }
         if (model == VVS_MODEL_BROWN && D.n == 4 && P.v[VVS_P_K3] != 0.0) {
-            vvs_diag_set(d, D.line, "distortion_coefficients: 4 entries but vvs_params has k3 = %.17g",
+            vvs_diag_set(d, D.line,
+                         "distortion_coefficients: 4 entries but vvs_params has k3 = %.17g",
                          P.v[VVS_P_K3]);
             return VVS_ERR_PARSE;
         }
@@ -783,7 +792,8 @@ vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double 
     for (i = 0; i < np; i++) {
         if (vvs_num_to_real(p[i], &c.p[i]) != VVS_NUM_OK) {
             vvs_diag_set(d, dc.e[have_model ? K_PARAMS : K_CAMERA].line,
-                         "%s = %.17g does not fit this build's real type", vvs_param_name(model, i), p[i]);
+                         "%s = %.17g does not fit this build's real type", vvs_param_name(model, i),
+                         p[i]);
             return VVS_ERR_NONFINITE;
         }
     }
@@ -895,7 +905,8 @@ vvs_err vvs_camfile_write_file(const char *path, const vvs_camera *cam, double a
         return rc;
     rc = vvs_camfile_write(af.f, cam, avg_err);
     if (rc != VVS_OK) {
-        vvs_diag_set(d, 0, "%s: %s", path, rc == VVS_ERR_INVALID ? "invalid camera" : "write failed");
+        vvs_diag_set(d, 0, "%s: %s", path,
+                     rc == VVS_ERR_INVALID ? "invalid camera" : "write failed");
         vvs_atomic_abort(&af);
         return rc;
     }

@@ -119,11 +119,13 @@ static vvs_err check_size(uint32_t w, uint32_t h, const char *fmt, vvs_diag *d)
         vvs_diag_set(d, 0, "malformed %s: zero width or height", fmt);
         return VVS_ERR_PARSE;
     }
-    if (w > VVS_IMGFILE_MAX_SIDE || h > VVS_IMGFILE_MAX_SIDE || (size_t)w * (size_t)h > VVS_IMGFILE_MAX_PIXELS) {
-        vvs_diag_set(d, 0, "%s image of %lux%lu pixels is larger than this tool takes (%d per side, "
-                       "%lu in all)",
-                 fmt, (unsigned long)w, (unsigned long)h, VVS_IMGFILE_MAX_SIDE,
-                 (unsigned long)VVS_IMGFILE_MAX_PIXELS);
+    if (w > VVS_IMGFILE_MAX_SIDE || h > VVS_IMGFILE_MAX_SIDE ||
+        (size_t)w * (size_t)h > VVS_IMGFILE_MAX_PIXELS) {
+        vvs_diag_set(d, 0,
+                     "%s image of %lux%lu pixels is larger than this tool takes (%d per side, "
+                     "%lu in all)",
+                     fmt, (unsigned long)w, (unsigned long)h, VVS_IMGFILE_MAX_SIDE,
+                     (unsigned long)VVS_IMGFILE_MAX_PIXELS);
         return VVS_ERR_CAPACITY;
     }
     return VVS_OK;
@@ -254,7 +256,8 @@ static vvs_err decode_pnm(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
     c.b = b;
     c.n = n;
     c.i = 2;
-    if (next_uint(&c, 0xFFFFFFFFu / 2u, 0, &w) != 0 || next_uint(&c, 0xFFFFFFFFu / 2u, 0, &h) != 0) {
+    if (next_uint(&c, 0xFFFFFFFFu / 2u, 0, &w) != 0 ||
+        next_uint(&c, 0xFFFFFFFFu / 2u, 0, &h) != 0) {
         vvs_diag_set(d, 0, "malformed %s header: width and height expected", fmt);
         return VVS_ERR_PARSE;
     }
@@ -434,10 +437,13 @@ static vvs_err decode(const uint8_t *b, size_t n, dest *out, vvs_diag *d)
         return VVS_ERR_UNSUPPORTED;
     default:
         if (f == VVS_IMGFILE_JPEG || f == VVS_IMGFILE_PNG)
-            vvs_diag_set(d, 0, "%s image, but this tool was built without %s (it reads %s; install "
-                           "%s and rebuild)",
-                     vvs_imgfile_format_name(f), f == VVS_IMGFILE_JPEG ? "libturbojpeg" : "libpng",
-                     vvs_imgfile_readable_list(), f == VVS_IMGFILE_JPEG ? "libturbojpeg0-dev" : "libpng-dev");
+            vvs_diag_set(d, 0,
+                         "%s image, but this tool was built without %s (it reads %s; install "
+                         "%s and rebuild)",
+                         vvs_imgfile_format_name(f),
+                         f == VVS_IMGFILE_JPEG ? "libturbojpeg" : "libpng",
+                         vvs_imgfile_readable_list(),
+                         f == VVS_IMGFILE_JPEG ? "libturbojpeg0-dev" : "libpng-dev");
         else
             vvs_diag_set(d, 0, "unsupported image format %s (this tool reads %s)",
                          vvs_imgfile_format_name(f), vvs_imgfile_readable_list());
@@ -493,7 +499,8 @@ vvs_err vvs_imgfile_read(const char *path, vvs_grey_image *out, vvs_diag *d)
     return e;
 }
 
-vvs_err vvs_imgfile_write_pgm(const char *path, const vvs_image *img, const char *comment, vvs_diag *d)
+vvs_err vvs_imgfile_write_pgm(const char *path, const vvs_image *img, const char *comment,
+                              vvs_diag *d)
 {
     vvs_atomic_file af;
     int32_t y, x, ps;
@@ -589,8 +596,8 @@ vvs_err vvs_imgfile_write(const char *path, const vvs_image *img, const char *co
         return vvs_imgfile_write_pgm(path, img, comment, d);
     vvs_diag_clear(d);
     if (!vvs_imgfile_format_readable(f)) {
-        vvs_diag_set(d, 0, "cannot write %s: this tool was built without %s", vvs_imgfile_format_name(f),
-                     f == VVS_IMGFILE_PNG ? "libpng" : "libturbojpeg");
+        vvs_diag_set(d, 0, "cannot write %s: this tool was built without %s",
+                     vvs_imgfile_format_name(f), f == VVS_IMGFILE_PNG ? "libpng" : "libturbojpeg");
         return VVS_ERR_UNSUPPORTED;
     }
 #if defined(VVS_WITH_PNG) || defined(VVS_WITH_TURBOJPEG)

@@ -104,13 +104,15 @@ static vvs_err open_view(vvs_pts_set *s, const char *name, size_t len, int32_t l
         if (len >= VVS_PTS_NAME_MAX)
             vvs_diag_set(d, line, "view name longer than %d bytes", VVS_PTS_NAME_MAX - 1);
         else
-            vvs_diag_set(d, line, "invalid view name (needs 1+ printable characters, no spaces or '#')");
+            vvs_diag_set(d, line,
+                         "invalid view name (needs 1+ printable characters, no spaces or '#')");
         return VVS_ERR_PARSE;
     }
     dup = find_n(s, name, len);
     if (dup) {
         if (dup->line > 0)
-            vvs_diag_set(d, line, "duplicate view name '%s' (first at line %d)", dup->name, (int)dup->line);
+            vvs_diag_set(d, line, "duplicate view name '%s' (first at line %d)", dup->name,
+                         (int)dup->line);
         else
             vvs_diag_set(d, line, "duplicate view name '%s'", dup->name);
         return VVS_ERR_PARSE;
@@ -173,7 +175,8 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
                 return VVS_ERR_PARSE;
             }
             if (!tok_is(&t[1], "1")) {
-                vvs_diag_set(d, line, "unsupported version '%.*s' (this reader knows 'vvs-points 1')",
+                vvs_diag_set(d, line,
+                             "unsupported version '%.*s' (this reader knows 'vvs-points 1')",
                              (int)(t[1].len > 32 ? 32 : t[1].len), t[1].s);
                 return VVS_ERR_UNSUPPORTED;
             }
@@ -199,7 +202,8 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
         }
         if (vvs_num_parse_int(t[1].s, t[1].len, 1, VVS_PTS_MAX_IMAGE_SIDE, &w) != VVS_NUM_OK ||
             vvs_num_parse_int(t[2].s, t[2].len, 1, VVS_PTS_MAX_IMAGE_SIDE, &h) != VVS_NUM_OK) {
-            vvs_diag_set(d, line, "image size must be two integers in [1, %d]", VVS_PTS_MAX_IMAGE_SIDE);
+            vvs_diag_set(d, line, "image size must be two integers in [1, %d]",
+                         VVS_PTS_MAX_IMAGE_SIDE);
             return VVS_ERR_PARSE;
         }
         s->width = (int32_t)w;
@@ -209,7 +213,8 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
     }
     if (tok_is(&t[0], "view")) {
         if (nt != 2) {
-            vvs_diag_set(d, line, "expected 'view NAME' (a name without spaces), got %d fields", nt);
+            vvs_diag_set(d, line, "expected 'view NAME' (a name without spaces), got %d fields",
+                         nt);
             return VVS_ERR_PARSE;
         }
         if (!*have_image) {
@@ -263,7 +268,8 @@ static vvs_err parse_line(vvs_pts_set *s, const tok *t, int nt, int32_t line, in
             if (tok_is(&t[0], "vvs-points"))
                 vvs_diag_set(d, line, "magic line repeated");
             else
-                vvs_diag_set(d, line, "unknown directive '%.*s' (expected image, view, guess or X Y Z u v)",
+                vvs_diag_set(d, line,
+                             "unknown directive '%.*s' (expected image, view, guess or X Y Z u v)",
                              (int)(t[0].len > 32 ? 32 : t[0].len), t[0].s);
             return VVS_ERR_PARSE;
         }

@@ -77,14 +77,17 @@ vvs_err vvs_targetspec_parse(const char *spec, vvs_target *t, vvs_diag *d)
     r.type = (vvs_target_type)k;
     if (nf < 3 || (r.type == VVS_TARGET_CHESSBOARD && nf != 3)) {
         vvs_diag_set(d, 0, "target '%s': expected %s", spec,
-                     r.type == VVS_TARGET_CHESSBOARD ? "chessboard:COLSxROWS:SQUARE (e.g. chessboard:9x6:0.025)"
-                                                 : "TYPE:COLSxROWS:SPACING[:RADIUS] (e.g. circles:4x11:0.02)");
+                     r.type == VVS_TARGET_CHESSBOARD
+                         ? "chessboard:COLSxROWS:SQUARE (e.g. chessboard:9x6:0.025)"
+                         : "TYPE:COLSxROWS:SPACING[:RADIUS] (e.g. circles:4x11:0.02)");
         return VVS_ERR_PARSE;
     }
     x = memchr(f[1], 'x', flen[1]);
-    if (!x || vvs_num_parse_int(f[1], (size_t)(x - f[1]), VVS_TARGET_MIN_DIM, VVS_TARGET_MAX_DIM, &cols) != VVS_NUM_OK ||
-        vvs_num_parse_int(x + 1, flen[1] - (size_t)(x - f[1]) - 1, VVS_TARGET_MIN_DIM, VVS_TARGET_MAX_DIM,
-                          &rows) != VVS_NUM_OK) {
+    if (!x ||
+        vvs_num_parse_int(f[1], (size_t)(x - f[1]), VVS_TARGET_MIN_DIM, VVS_TARGET_MAX_DIM,
+                          &cols) != VVS_NUM_OK ||
+        vvs_num_parse_int(x + 1, flen[1] - (size_t)(x - f[1]) - 1, VVS_TARGET_MIN_DIM,
+                          VVS_TARGET_MAX_DIM, &rows) != VVS_NUM_OK) {
         vvs_diag_set(d, 0, "target '%s': size '%.*s' is not COLSxROWS with both in [%d, %d]", spec,
                      (int)flen[1], f[1], VVS_TARGET_MIN_DIM, VVS_TARGET_MAX_DIM);
         return VVS_ERR_PARSE;
@@ -92,13 +95,14 @@ vvs_err vvs_targetspec_parse(const char *spec, vvs_target *t, vvs_diag *d)
     r.cols = (int32_t)cols;
     r.rows = (int32_t)rows;
     if (parse_length(f[2], flen[2], &r.spacing) != 0 || !(r.spacing > VVS_R(0.0))) {
-        vvs_diag_set(d, 0, "target '%s': %s '%.*s' is not a positive length (metres, or with mm/cm/m)",
-                     spec, r.type == VVS_TARGET_CHESSBOARD ? "square" : "spacing", (int)flen[2], f[2]);
+        vvs_diag_set(
+            d, 0, "target '%s': %s '%.*s' is not a positive length (metres, or with mm/cm/m)", spec,
+            r.type == VVS_TARGET_CHESSBOARD ? "square" : "spacing", (int)flen[2], f[2]);
         return VVS_ERR_PARSE;
     }
     if (nf == 4 && (parse_length(f[3], flen[3], &r.radius) != 0 || !(r.radius > VVS_R(0.0)))) {
-        vvs_diag_set(d, 0, "target '%s': radius '%.*s' is not a positive length", spec, (int)flen[3],
-                     f[3]);
+        vvs_diag_set(d, 0, "target '%s': radius '%.*s' is not a positive length", spec,
+                     (int)flen[3], f[3]);
         return VVS_ERR_PARSE;
     }
     if (r.spacing >= VVS_R(2.0) || r.radius >= VVS_R(2.0)) {
@@ -109,12 +113,13 @@ vvs_err vvs_targetspec_parse(const char *spec, vvs_target *t, vvs_diag *d)
     }
     e = vvs_target_check(&r);
     if (e == VVS_ERR_CAPACITY) {
-        vvs_diag_set(d, 0, "target '%s': %ld points, more than this build's VVS_MAX_POINTS (%d)", spec,
-                     cols * rows, (int)VVS_MAX_POINTS);
+        vvs_diag_set(d, 0, "target '%s': %ld points, more than this build's VVS_MAX_POINTS (%d)",
+                     spec, cols * rows, (int)VVS_MAX_POINTS);
         return e;
     }
     if (e != VVS_OK) {
-        vvs_diag_set(d, 0, "target '%s': the discs overlap (radius must be below %s of the spacing)",
+        vvs_diag_set(d, 0,
+                     "target '%s': the discs overlap (radius must be below %s of the spacing)",
                      spec, r.type == VVS_TARGET_CIRCLES ? "1/2" : "1/sqrt(2)");
         return VVS_ERR_INVALID;
     }

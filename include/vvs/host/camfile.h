@@ -55,7 +55,8 @@ extern "C" {
  * has no image size).  avg_err (may be NULL) receives avg_reprojection_error
  * or -1 when absent.  VVS_ERR_PARSE / VVS_ERR_NONFINITE /
  * VVS_ERR_UNSUPPORTED with d->line and d->msg on failure; *cam untouched. */
-vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err, vvs_diag *d);
+vvs_err vvs_camfile_parse(const char *text, size_t len, vvs_camera *cam, double *avg_err,
+                          vvs_diag *d);
 
 /* Read and parse a file ("-" is stdin). */
 vvs_err vvs_camfile_read(const char *path, vvs_camera *cam, double *avg_err, vvs_diag *d);
@@ -65,7 +66,8 @@ vvs_err vvs_camfile_read(const char *path, vvs_camera *cam, double *avg_err, vvs
 vvs_err vvs_camfile_write(FILE *f, const vvs_camera *cam, double avg_err);
 
 /* Write to path atomically: on any failure nothing is written. */
-vvs_err vvs_camfile_write_file(const char *path, const vvs_camera *cam, double avg_err, vvs_diag *d);
+vvs_err vvs_camfile_write_file(const char *path, const vvs_camera *cam, double avg_err,
+                               vvs_diag *d);
 
 #ifdef __cplusplus
 }

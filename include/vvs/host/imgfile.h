@@ -102,7 +102,8 @@ vvs_image vvs_grey_image_view(const vvs_grey_image *img);
 
 /* Write img (any stride and pixel stride) as a binary PGM, atomically.
  * comment (may be NULL; one line, no newline) goes into the header. */
-vvs_err vvs_imgfile_write_pgm(const char *path, const vvs_image *img, const char *comment, vvs_diag *d);
+vvs_err vvs_imgfile_write_pgm(const char *path, const vvs_image *img, const char *comment,
+                              vvs_diag *d);
 
 /* The format a file name asks for: .png PNG, .jpg / .jpeg JPEG, anything
  * else PGM (case-insensitive). */
