@@ -17,7 +17,7 @@ FUZZ_REPLAY := $(patsubst %,$(BUILDDIR)/fuzz/replay_%,$(FUZZ_TARGETS))
 
 $(BUILDDIR)/fuzz/replay_%: tests/fuzz/fuzz_%.c $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $< $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) -o $@
 
 .PHONY: fuzz fuzz-replay fuzz-short fuzz-build fuzz-solver-corpus
 fuzz-replay: $(FUZZ_REPLAY)
@@ -34,7 +34,7 @@ fuzz-solver-corpus: $(BUILDDIR)/fuzz/replay_solver
 FUZZ_CC ?= clang
 FUZZ_DIR ?= build/fuzz$(if $(filter float,$(VVS_REAL)),-float)
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_CFLAGS = -std=c99 -g -O1 $(FUZZ_SAN) -DVVS_LIBFUZZER $(VVS_CFLAGS) -Iexamples/common $(IMAGE_IO_DEFS)
+FUZZ_CFLAGS = -std=c99 -g -O1 $(FUZZ_SAN) -DVVS_LIBFUZZER $(VVS_CFLAGS) $(IMAGE_IO_DEFS)
 FUZZ_ALL = $(FUZZ_TARGETS) $(addprefix detect_,$(DETECT_FUZZ))
 FUZZ_RUN ?= $(FUZZ_ALL)
 # (the host layer's objects under obj/host/: a /src/ path is the core's)

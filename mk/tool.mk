@@ -61,9 +61,9 @@ ifeq ($(VVS_WITH_PNG),1)
 $(CLI): private CPPFLAGS += -DVVS_WITH_PNG
 endif
 
-# Unit tests of image_io link its libraries.
-$(BUILDDIR)/tests/test_image_io: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
-$(BUILDDIR)/tests/test_image_io: TEST_LIBS += $(IMAGE_IO_LDLIBS)
+# Unit tests of imgfile link its libraries.
+$(BUILDDIR)/tests/test_imgfile: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
+$(BUILDDIR)/tests/test_imgfile: TEST_LIBS += $(IMAGE_IO_LDLIBS)
 
 # Debian packages for PNG input and output.
 VVS_PKGS_tool := libpng-dev pkg-config

@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_outputs.sh - what the vvs tool's -o / --truth do to what is already
-# at the path (examples/common/atomic_file.c), for the points writer
+# at the path (src/host/atomic_file.c), for the points writer
 # (`vvs synth`), the camera writer (synth --truth, calibrate) and the image
 # writer (`vvs render`):
 # - a character device (a private mknod'ed /dev/null and /dev/full; root

@@ -1,4 +1,4 @@
-/* fuzz_camfile.c - fuzz target of the camera file reader (examples/common/camfile.c).
+/* fuzz_camfile.c - fuzz target of the camera file reader (src/host/camfile.c).
  *
  * libFuzzer target with -fsanitize=fuzzer, replay main() otherwise (see
  * fuzz_pts.c).  Invariants: no read outside text[len], every failure has a

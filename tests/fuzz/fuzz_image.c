@@ -1,4 +1,4 @@
-/* fuzz_image.c - fuzz target of the image decoders (examples/common/image_io.c:
+/* fuzz_image.c - fuzz target of the image decoders (src/host/imgfile.c:
  * PGM/PPM, and JPEG / PNG through their libraries when built with them).
  *
  * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()

@@ -1,4 +1,4 @@
-/* fuzz_pts.c - fuzz target of the .pts reader (examples/common/pts.c).
+/* fuzz_pts.c - fuzz target of the .pts reader (src/host/pts.c).
  *
  * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()
  * replays the files named on the command line (a corpus, or crashes found

@@ -1,5 +1,5 @@
 /* fuzz_targetspec.c - fuzz target of the target specs on the command line
- * (examples/common/targetspec.c).
+ * (src/host/targetspec.c).
  *
  * Built with -fsanitize=fuzzer it is a libFuzzer target; without it, main()
  * replays the files named on the command line.  Invariants: a failure says

@@ -1,4 +1,4 @@
-/* test_atomic_file.c - the tool's output writer (examples/common/atomic_file.c).
+/* test_atomic_file.c - the tool's output writer (src/host/atomic_file.c).
  *
  * A regular file or a new path is replaced whole (temporary file + rename,
  * mode kept, nothing left behind on abort); a character device and a FIFO

@@ -1,4 +1,4 @@
-/* test_camfile.c - OpenCV YAML camera files (examples/common/camfile.c).
+/* test_camfile.c - OpenCV YAML camera files (src/host/camfile.c).
  *
  * Accept cases are what cv2.FileStorage, OpenCV's calibration samples and
  * ROS write; reject cases each name their line; every model round-trips

@@ -1,4 +1,4 @@
-/* test_json.c - the JSON writer (examples/common/json.c): exact output,
+/* test_json.c - the JSON writer (src/host/json.c): exact output,
  * escaping, non-finite numbers, UTF-8 hygiene and misuse detection. */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,4 +1,4 @@
-/* test_pts.c - the .pts reader and writer (examples/common/pts.c).
+/* test_pts.c - the .pts reader and writer (src/host/pts.c).
  *
  * Table-driven: every malformed input the format names is refused with its
  * line number and a message that says what is wrong; good inputs parse to

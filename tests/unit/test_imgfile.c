@@ -1,4 +1,4 @@
-/* test_image_io.c - the tool's image files (examples/common/image_io.c) and
+/* test_imgfile.c - the host layer's image files (src/host/imgfile.c) and
  * target specs (targetspec.c): every PGM/PPM variant, the size limits that
  * hold before any allocation, malformed and truncated files, the formats it
  * recognises but does not read, PNG and JPEG round trips when built with
@@ -162,11 +162,11 @@ static void test_round_trips(void **state)
     vvs_diag d;
     vvs_image bad;
     (void)state;
-    round_trip("test_image_io.pgm", 1);
+    round_trip("test_imgfile.pgm", 1);
     if (vvs_imgfile_format_readable(VVS_IMGFILE_PNG))
-        round_trip("test_image_io.png", 1);
+        round_trip("test_imgfile.png", 1);
     if (vvs_imgfile_format_readable(VVS_IMGFILE_JPEG))
-        round_trip("test_image_io.jpg", 0);
+        round_trip("test_imgfile.jpg", 0);
     assert_int_equal(vvs_imgfile_read("/nonexistent/x.pgm", &g, &d), VVS_ERR_IO);
     assert_non_null(strstr(d.msg, "cannot open"));
     memset(&bad, 0, sizeof bad);
