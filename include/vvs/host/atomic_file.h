@@ -19,6 +19,11 @@
  *  - "-": standard output, written through; commit flushes it and leaves it
  *    open.  (A file named "-" is "./-".)
  *  - a directory or a socket: an error at open, nothing is created.
+ *
+ * Memory: the vvs_atomic_file is caller-owned (fixed-size paths); open
+ * opens a FILE that commit or abort closes (one of them must be called
+ * after a successful open).  Errors: a vvs_err, the vvs_diag (may be NULL)
+ * filled on failure.
  */
 #ifndef VVS_HOST_ATOMIC_FILE_H
 #define VVS_HOST_ATOMIC_FILE_H

@@ -37,6 +37,11 @@
  * zero (rational, thin-prism and tilt terms are refused, not dropped).  A
  * camera_matrix with skew is refused.  With vvs_model the camera_matrix
  * (and, for brown, the distortion) must agree with vvs_params.
+ *
+ * Memory: the caller owns every argument; vvs_camfile_read holds the file
+ * in malloc'd memory while it parses and frees it before returning.
+ * Errors: a vvs_err; on failure the vvs_diag (may be NULL) says where and
+ * why and the outputs are untouched.
  */
 #ifndef VVS_HOST_CAMFILE_H
 #define VVS_HOST_CAMFILE_H

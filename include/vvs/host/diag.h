@@ -3,6 +3,9 @@
  * Readers fill one on failure so the tool can print "file:line: message"
  * the way compilers do.  line is 1-based; 0 means "not tied to a line"
  * (I/O errors, a missing key noticed at the end of the file).
+ *
+ * Memory: a caller-owned fixed-size struct, nothing allocated.  Every host
+ * function that takes a vvs_diag accepts NULL (no message wanted).
  */
 #ifndef VVS_HOST_DIAG_H
 #define VVS_HOST_DIAG_H

@@ -6,6 +6,11 @@
  * VVS_JSON_MAX_DEPTH) is recorded and reported by vvs_json_end, never printed as
  * invalid JSON silently.  Numbers print with %.17g (a double round-trips);
  * NaN and infinities, which JSON cannot hold, print as null.
+ *
+ * Memory: none allocated; the writer is a caller-owned struct over the
+ * caller's FILE (not closed here).
+ * Errors: the value calls return nothing and record misuse; vvs_json_end
+ * returns the vvs_err of the whole document.
  */
 #ifndef VVS_HOST_JSON_H
 #define VVS_HOST_JSON_H

@@ -4,6 +4,10 @@
  * Hexadecimal floats, trailing junk and empty tokens are malformed;
  * inf/nan in any spelling (including YAML's .Inf / .NaN) and values that
  * overflow are reported as non-finite so the reader can say so.
+ *
+ * Memory: none allocated.  Errors: a vvs_num_status (not a vvs_err: the
+ * readers turn it into VVS_ERR_PARSE or VVS_ERR_NONFINITE with a line);
+ * *out is written only on VVS_NUM_OK.
  */
 #ifndef VVS_HOST_NUMPARSE_H
 #define VVS_HOST_NUMPARSE_H

@@ -19,6 +19,10 @@
  * Memory: a vvs_pts_set holds the per-view table (VVS_MAX_VIEWS entries) and
  * points into caller storage shared by all views, so a set can live in
  * static memory and the caller picks the total capacity.
+ *
+ * Nothing is allocated but vvs_pts_read's copy of the file, freed before
+ * it returns.  Errors: a vvs_err, with the vvs_diag (may be NULL) filled
+ * on failure.
  */
 #ifndef VVS_HOST_PTS_H
 #define VVS_HOST_PTS_H

@@ -10,6 +10,9 @@
  * carry a unit: 0.025, 25mm, 2.5cm, 0.025m.  RADIUS defaults to SPACING / 4.
  * Everything vvs_target_check refuses is refused here with a message, and
  * so is a length of 2 m or more (a forgotten unit: "25" for 25 mm).
+ *
+ * Memory: none allocated.  Errors: a vvs_err, the vvs_diag (may be NULL)
+ * filled on failure, outputs untouched.
  */
 #ifndef VVS_HOST_TARGETSPEC_H
 #define VVS_HOST_TARGETSPEC_H

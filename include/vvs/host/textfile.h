@@ -2,6 +2,9 @@
  *
  * The parsers work on a buffer, not a FILE, so tests and fuzz targets feed
  * them strings directly and a line of any length is handled.
+ *
+ * Memory: the buffer is malloc'd here and the caller frees it with free().
+ * Errors: a vvs_err, the vvs_diag (may be NULL) filled on failure.
  */
 #ifndef VVS_HOST_TEXTFILE_H
 #define VVS_HOST_TEXTFILE_H
