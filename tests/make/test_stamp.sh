@@ -26,7 +26,7 @@ done
 exec /usr/bin/pkg-config "$@"
 PC
 chmod +x "$T/bin/pkg-config"
-OBJ=$T/out/ports/file/file.o
+OBJ=$T/out/host/imgfile.o  # the image decoder (the file port and the tool use it)
 GOALS="lib ports $T/out/vvs"
 # mk/features.mk detects: VVS_WITH_* must come from the stand-in, not the environment
 # (PNG and libcamera off: only the time of building them twice would change)
