@@ -53,7 +53,7 @@ ports: $(PORTS_ALL)
 
 # Unit tests of the ports (tests/unit/test_<port>.c are already in TEST_BIN
 # by the top wildcard); they link the port library in front of the core.
-PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_fake test_file)
+PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_v4l2_fake test_fake test_file)
 $(PORTS_TESTS): $(PORTSLIB)
 $(PORTS_TESTS): TEST_LIBS := $(PORTSLIB) $(LIB) $(PORTS_LDLIBS) -lcmocka -lm
 $(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)
