@@ -14,8 +14,6 @@
  */
 #define _POSIX_C_SOURCE 200809L /* struct timespec in <linux/videodev2.h> */
 #include <errno.h>
-#include <fcntl.h>
-#include <poll.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
