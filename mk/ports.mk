@@ -55,7 +55,7 @@ ports: $(PORTS_ALL)
 # by the top wildcard); they link the port library in front of the host
 # layer (the file port decodes with it) and the core.  (= : IMAGE_IO_LDLIBS
 # is mk/tool.mk's.)
-PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_fake test_file)
+PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_v4l2_fake test_fake test_file)
 $(PORTS_TESTS): $(PORTSLIB)
 $(PORTS_TESTS): TEST_LIBS = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS)) -lcmocka -lm
 $(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)
