@@ -87,9 +87,9 @@ $(eval $(call vvs_deps,test))
 # directory's stamp) after every flag is known; check (the stage list) last.
 include mk/features.mk mk/ports.mk mk/tool.mk mk/detect.mk mk/fuzz.mk mk/lint.mk \
         mk/cross.mk mk/firmware.mk mk/footprint.mk mk/insncount.mk mk/bench.mk \
-        mk/config.mk mk/check.mk
+        mk/install.mk mk/config.mk mk/check.mk
 
-.PHONY: all lib test demo examples clean help install sizes stack lint
+.PHONY: all lib test demo examples clean help sizes stack lint
 all: lib $(CLI)
 lib: $(LIB)
 examples: $(CLI)
@@ -141,13 +141,6 @@ demo: $(CLI)
 	$(CLI) demo
 
 
-install: lib
-	install -d $(DESTDIR)$(PREFIX)/include/vvs $(DESTDIR)$(PREFIX)/lib
-	install -m 644 include/vvs.h include/vvs.hpp $(DESTDIR)$(PREFIX)/include/
-	install -m 644 include/vvs/*.h $(DESTDIR)$(PREFIX)/include/vvs/
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
-PREFIX ?= /usr/local
-
 clean:
 	rm -rf build
 
@@ -159,7 +152,7 @@ help:
 	@echo "make test      build and run the unit tests for one configuration (VVS_REAL=, CC=, SAN=)"
 	@echo "make lib       build $(LIB)"
 	@echo "make all       library and the vvs tool"
-	@echo "make install   install headers and library under PREFIX=$(PREFIX)"
+	@echo "make install   libraries, headers, the tool, pkg-config and CMake files under DESTDIR+PREFIX=$(PREFIX) (make uninstall)"
 	@echo "make lint      static analysis of the core (cppcheck, clang-tidy, gcc -fanalyzer; double+float), MISRA report"
 	@echo "make fuzz      libFuzzer on the readers, decoders, detectors and solvers (FUZZ_TIME=, FUZZ_RUN=)"
 	@echo "make sizes / make stack / make insn-count   footprint tables (README)"

@@ -14,8 +14,8 @@
 CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double host-clang-float \
   san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
   fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
-  tool-aarch64 firmware footprint
-CHECK_DEPS := test ports tool fuzz lint targets
+  tool-aarch64 firmware footprint install
+CHECK_DEPS := test ports tool fuzz lint targets install
 CHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 CHECK_LOGDIR := build/check
 check_make = $(MAKE) --no-print-directory -j$(CHECK_JOBS)
@@ -61,3 +61,5 @@ check-stage-firmware:
 	+$(check_make) check-firmware
 check-stage-footprint:
 	+$(check_make) check-footprint
+check-stage-install:
+	+$(check_make) check-install
