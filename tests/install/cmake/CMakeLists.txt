@@ -2,7 +2,8 @@
 #   cmake -S tests/install/cmake -B build -DCMAKE_PREFIX_PATH=<prefix>
 cmake_minimum_required(VERSION 3.13)
 project(vvs_consumer C)
-find_package(vvs 0.1 REQUIRED)
+set(VVS_WANT 0.1 CACHE STRING "the vvs version asked for")
+find_package(vvs ${VVS_WANT} REQUIRED)
 
 add_executable(consumer ../consumer.c)
 target_link_libraries(consumer PRIVATE vvs::host)
