@@ -49,12 +49,12 @@ expect_in "$T/modversion.out" "$version" "pkg-config --modversion (the tool says
 run cflags 0 pkg-config --cflags vvs
 if [ "$REAL" = float ]; then expect_in "$T/cflags.out" "-DVVS_USE_FLOAT" "float build: vvs.pc Cflags"
 elif grep -q VVS_USE_FLOAT "$T/cflags.out"; then fail "double build: vvs.pc Cflags say float"; else ok; fi
-# shellcheck disable=SC2046  # the flags are words
+# shellcheck disable=SC2046,SC2086  # CC and the flags are words
 run pc_build 0 $CC -std=c99 -Wall -Wextra -Werror $(pkg-config --cflags vvs-host) \
     "$SRC/tests/install/consumer.c" $(pkg-config --libs vvs-host) -o "$T/pc_consumer" &&
     run pc_consumer 0 "$T/pc_consumer" "$T/pc.pts" &&
     expect_in "$T/pc_consumer.out" "reals: $REAL" "pkg-config consumer"
-# shellcheck disable=SC2046
+# shellcheck disable=SC2046,SC2086
 run pc_ports_build 0 $CC -std=c99 -Wall -Wextra -Werror $(pkg-config --cflags vvs-ports) \
     "$SRC/tests/install/ports.c" $(pkg-config --static --libs vvs-ports) -o "$T/pc_ports" &&
     run pc_ports 0 "$T/pc_ports"
