@@ -28,10 +28,11 @@ CLI_EXTRA_LDLIBS += $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS))
 $(CLI): $(PORTSLIB)
 
 # libcamera: the port is built a second time, position independent, as a
-# module the tool dlopen()s for --libcamera only (it looks next to itself,
-# or at $VVS_LIBCAMERA_MODULE).  Linked in, libcamera would load ~25 more
-# shared libraries (gnutls, lttng-ust...) on every run of the tool: about
-# 40 ms each time, 4x the tool's own start-up.
+# module the tool dlopen()s for --libcamera only (at $VVS_LIBCAMERA_MODULE,
+# else next to itself, else in ../lib/vvs/: mk/install.mk puts it there).
+# Linked in, libcamera would load ~25 more shared libraries (gnutls,
+# lttng-ust...) on every run of the tool: about 40 ms each time, 4x the
+# tool's own start-up.
 LCMOD := $(BUILDDIR)/vvs-libcamera.so
 LCMOD_OBJ := $(patsubst ports/libcamera/%.cpp,$(BUILDDIR)/lcmod/%.o,$(LIBCAMERA_SRC))
 ifeq ($(VVS_WITH_LIBCAMERA),1)
