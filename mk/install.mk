@@ -19,7 +19,8 @@ DESTDIR ?=
 VVS_VERSION = $(shell awk '/^.define VVS_VERSION_/ { printf "%s%s", s, $$3; s = "." }' include/vvs.h)
 vvs_version_part = $(word $(1),$(subst ., ,$(VVS_VERSION)))
 
-# the host headers: examples/common/*.h go to include/vvs/host/
+# the public headers, subdirectories kept; the host's (examples/common)
+# go to include/vvs/host/
 VVS_INSTALL_HDRS := include/vvs.h include/vvs.hpp $(sort $(shell find include/vvs -name '*.h'))
 VVS_INSTALL_HOST_HDRS := $(sort $(wildcard examples/common/*.h))
 VVS_HAS_LC := $(filter 1,$(VVS_WITH_LIBCAMERA))
