@@ -18,8 +18,12 @@ string(REGEX REPLACE "#define VVS_VERSION_[A-Z]+ " "" _vvs_version "${_vvs_versi
 string(REPLACE ";" "." _vvs_version "${_vvs_version}")
 project(vvs VERSION ${_vvs_version} LANGUAGES C)
 
-set(VVS_REAL double CACHE STRING "precision of vvs_real: double or float")
-set_property(CACHE VVS_REAL PROPERTY STRINGS double float)
+# a parent project's set(VVS_REAL float) wins over the cache (CMake < 3.21
+# would drop it when the cache entry is made)
+if(NOT DEFINED VVS_REAL)
+  set(VVS_REAL double CACHE STRING "precision of vvs_real: double or float")
+  set_property(CACHE VVS_REAL PROPERTY STRINGS double float)
+endif()
 if(NOT VVS_REAL MATCHES "^(double|float)$")
   message(FATAL_ERROR "VVS_REAL must be float or double (is ${VVS_REAL})")
 endif()

@@ -84,7 +84,7 @@ fi
 # the firmware example: CMake, add_subdirectory, a toolchain file, QEMU
 run fw_config 0 cmake -S "$SRC/tests/install/firmware" -B "$T/fw" \
     -DCMAKE_TOOLCHAIN_FILE="$SRC/tests/install/arm-none-eabi.cmake" -DCMAKE_BUILD_TYPE=Release \
-    -DVVS_SOURCE_DIR="$SRC" -DFW_GENDIR="$FW_GEN" -DVVS_REAL=float &&
+    -DVVS_SOURCE_DIR="$SRC" -DFW_GENDIR="$FW_GEN" &&
     run fw_build 0 cmake --build "$T/fw" &&
     if arm-none-eabi-nm "$T/fw/vvs_fw.elf" | grep -Eq ' (malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r)$'; then
         fail "firmware (CMake): an allocator is linked in"

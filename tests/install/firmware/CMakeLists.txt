@@ -8,7 +8,7 @@ cmake_minimum_required(VERSION 3.13)
 project(vvs_fw C)
 set(VVS_SOURCE_DIR "" CACHE PATH "the vvs repository")
 set(FW_GENDIR "" CACHE PATH "the example's generated data and expected results")
-set(VVS_REAL float CACHE STRING "")
+set(VVS_REAL float) # the Cortex-M4F has a single-precision FPU
 
 # as examples/firmware/Makefile: warnings are errors, no fused multiply-adds
 # (the results are checked against the host's), sections for --gc-sections
