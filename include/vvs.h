@@ -14,6 +14,9 @@
 #include "vvs/target.h"
 #include "vvs/render.h"
 #include "vvs/detect.h"
+#include "vvs/track.h"
+#include "vvs/rng.h"
+#include "vvs/synth.h"
 
 #define VVS_VERSION_MAJOR 0
 #define VVS_VERSION_MINOR 1

@@ -1,6 +1,7 @@
 /* camera.c - model table and the model-independent camera functions. */
 #include <string.h>
 #include "vvs/camera.h"
+#include "vvs/se3.h"
 #include "camera_models.h"
 #include "vmath.h"
 
@@ -205,4 +206,19 @@ vvs_err vvs_camera_distort(const vvs_camera *cam, const vvs_vec2 *xn, vvs_vec2 *
         vvs__persp_project(cam->p, xn, pix, NULL, NULL);
         return VVS_OK;
     }
+}
+
+vvs_err vvs_camera_observe(const vvs_camera *cam, const vvs_pose *cMo, const vvs_vec3 *Xo,
+                           vvs_vec2 *pix)
+{
+    vvs_vec3 Xc;
+    vvs_vec2 xn;
+    if (!cMo || !Xo)
+        return VVS_ERR_INVALID;
+    vvs_pose_apply(cMo, Xo, &Xc);
+    if (!(Xc.z > VVS_R(0.0)))
+        return VVS_ERR_BEHIND_CAMERA;
+    xn.x = Xc.x / Xc.z;
+    xn.y = Xc.y / Xc.z;
+    return vvs_camera_distort(cam, &xn, pix);
 }

@@ -9,6 +9,7 @@
  */
 #include <string.h>
 #include "vvs/render.h"
+#include "vvs/rng.h"
 #include "detect_internal.h"
 
 #define DEFAULT_SUPERSAMPLE 8
@@ -111,18 +112,10 @@ static vvs_real reflectance(const rctx *c, int32_t id)
     return c->ink;
 }
 
-static uint64_t splitmix64(uint64_t *s)
+/* uniform in (0, 1): 24 bits, centred in their cell (never 0 for the log) */
+static vvs_real uniform01(vvs_rng *r)
 {
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-}
-
-/* uniform in (0, 1) */
-static vvs_real uniform01(uint64_t *s)
-{
-    return ((vvs_real)(splitmix64(s) >> 40) + VVS_R(0.5)) * VVS_R(5.9604644775390625e-8);
+    return ((vvs_real)(vvs_rng_next(r) >> 40) + VVS_R(0.5)) * VVS_R(5.9604644775390625e-8);
 }
 
 static int finite_nonneg(vvs_real x) { return vvs__finite(x) && x >= VVS_R(0.0); }
@@ -162,19 +155,11 @@ static vvs_err write_truth(const vvs_target *t, const vvs_camera *cam, const vvs
 {
     int32_t k;
     for (k = 0; k < n; k++) {
-        vvs_vec3 X, Xc;
-        vvs_vec2 xn, pix;
+        vvs_vec3 X;
+        vvs_vec2 pix;
         vvs_err e = vvs_target_point(t, k, &X);
-        if (e != VVS_OK)
-            return e;
-        Xc.x = P->R.m[0][0] * X.x + P->R.m[0][1] * X.y + P->R.m[0][2] * X.z + P->t.x;
-        Xc.y = P->R.m[1][0] * X.x + P->R.m[1][1] * X.y + P->R.m[1][2] * X.z + P->t.y;
-        Xc.z = P->R.m[2][0] * X.x + P->R.m[2][1] * X.y + P->R.m[2][2] * X.z + P->t.z;
-        if (!(Xc.z > VVS_R(0.0)))
-            return VVS_ERR_BEHIND_CAMERA;
-        xn.x = Xc.x / Xc.z;
-        xn.y = Xc.y / Xc.z;
-        e = vvs_camera_distort(cam, &xn, &pix);
+        if (e == VVS_OK)
+            e = vvs_camera_observe(cam, P, &X, &pix);
         if (e != VVS_OK)
             return e;
         if (truth) {
@@ -236,7 +221,7 @@ vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_
     int32_t n, K, ss, w, h, W, nring, r, x, i;
     size_t need;
     vvs_real *kern, *ring, *line, *ctop, *cbot, gain, inv_ss2, sigma2;
-    uint64_t rng;
+    vvs_rng rng;
     int have_spare = 0;
     vvs_real spare = VVS_R(0.0);
 
@@ -298,7 +283,7 @@ vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_
         for (i = 0; i < nring; i++)
             kern[i] /= sum;
     }
-    rng = o.seed;
+    vvs_rng_seed(&rng, o.seed);
 
     for (x = 0; x <= W; x++)
         cbot[x] = (vvs_real)region_at(&c, (vvs_real)(x - K) - VVS_R(0.5),

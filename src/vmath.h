@@ -13,6 +13,9 @@ static inline vvs_real vvs__cos(vvs_real x) { return cosf(x); }
 static inline vvs_real vvs__atan2(vvs_real y, vvs_real x) { return atan2f(y, x); }
 static inline vvs_real vvs__acos(vvs_real x) { return acosf(x); }
 static inline vvs_real vvs__asin(vvs_real x) { return asinf(x); }
+static inline vvs_real vvs__log(vvs_real x) { return logf(x); }
+static inline vvs_real vvs__floor(vvs_real x) { return floorf(x); }
+static inline vvs_real vvs__ceil(vvs_real x) { return ceilf(x); }
 #define VVS__REAL_MAX 3.4028234e38f
 #define VVS__TINY 1e-30f
 #define VVS__COLLINEAR_REL 1e-5f /* second/first variance of a line */
@@ -24,6 +27,9 @@ static inline vvs_real vvs__cos(vvs_real x) { return cos(x); }
 static inline vvs_real vvs__atan2(vvs_real y, vvs_real x) { return atan2(y, x); }
 static inline vvs_real vvs__acos(vvs_real x) { return acos(x); }
 static inline vvs_real vvs__asin(vvs_real x) { return asin(x); }
+static inline vvs_real vvs__log(vvs_real x) { return log(x); }
+static inline vvs_real vvs__floor(vvs_real x) { return floor(x); }
+static inline vvs_real vvs__ceil(vvs_real x) { return ceil(x); }
 #define VVS__REAL_MAX 1.7976931348623157e308
 #define VVS__TINY 1e-300
 #define VVS__COLLINEAR_REL 1e-12

@@ -107,6 +107,12 @@ vvs_err vvs_camera_undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec
  * if the distortion is too strong there to invert. */
 vvs_err vvs_camera_distort(const vvs_camera *cam, const vvs_vec2 *xn, vvs_vec2 *pix);
 
+/* The observed pixel of object point Xo seen by cam at pose cMo: apply the
+ * pose, divide by the depth, vvs_camera_distort.  VVS_ERR_BEHIND_CAMERA if
+ * the depth is not > 0, else as vvs_camera_distort. */
+vvs_err vvs_camera_observe(const vvs_camera *cam, const vvs_pose *cMo, const vvs_vec3 *Xo,
+                           vvs_vec2 *pix);
+
 #ifdef __cplusplus
 }
 #endif

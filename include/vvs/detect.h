@@ -210,6 +210,37 @@ vvs_err vvs_detect_circles(const vvs_image *img, size_t img_len, const vvs_targe
                            const vvs_circles_opts *opts, vvs_real *work, size_t work_len,
                            vvs_point *pts, int32_t pts_cap, vvs_circles_info *info);
 
+/* ---- any target ---- */
+#define VVS__DETECT_MAX(a, b) ((a) > (b) ? (a) : (b))
+/* Reals of workspace of vvs_detect_target for frames up to width pixels
+ * wide and any target type of rows x cols points. */
+#define VVS_DETECT_WORK_LEN(width, rows, cols)                                                   \
+    VVS__DETECT_MAX(VVS_CHESSBOARD_WORK_LEN(width, rows, cols),                                  \
+                    VVS_CIRCLES_WORK_LEN(width, rows, cols))
+
+/* Options of both detectors.  A zeroed struct means all defaults. */
+typedef struct vvs_detect_opts {
+    vvs_chessboard_opts chessboard; /* passed to the chessboard detector */
+    vvs_circles_opts circles;       /* passed to the circle-grid detector */
+} vvs_detect_opts;
+
+/* What a detector saw, for either kind of target. */
+typedef struct vvs_detect_info {
+    int32_t candidates;      /* X-corner candidates / elliptic blobs kept */
+    int32_t largest;         /* points in the largest consistent group */
+    int32_t symmetric;       /* 1: the image position rule chose the origin */
+    vvs_real contrast;       /* chessboard: bright - dark at the corners, grey
+                                levels; circles: 0 */
+    vvs_real min_spacing_px; /* chessboard: shortest / longest neighbour distance */
+    vvs_real max_spacing_px; /*   of the board, pixels; circles: 0 */
+} vvs_detect_info;
+
+/* Detect t (any type) in img with the detector for its type; opts and info
+ * may be NULL.  As vvs_detect_chessboard / vvs_detect_circles. */
+vvs_err vvs_detect_target(const vvs_image *img, size_t img_len, const vvs_target *t,
+                          const vvs_detect_opts *opts, vvs_real *work, size_t work_len,
+                          vvs_point *pts, int32_t pts_cap, vvs_detect_info *info);
+
 #ifdef __cplusplus
 }
 #endif

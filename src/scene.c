@@ -1,0 +1,119 @@
+/* scene.c - the demo's synthetic scene: truth cameras and views (see vvs/synth.h). */
+#include <string.h>
+#include "vvs/synth.h"
+
+#define MARGIN_PX VVS_R(8.0)  /* views keep every point this far inside */
+#define ATTEMPTS 40           /* moves back of a view by 8 % each */
+
+void vvs_scene_truth_camera(const vvs_scene_opts *o, vvs_camera *cam)
+{
+    /* A 60-degree-ish lens: px about 0.94 W, slightly non-square pixels,
+     * principal point a few pixels off the centre. */
+    vvs_real w = (vvs_real)o->width, h = (vvs_real)o->height;
+    vvs_real s = w / VVS_R(640.0); /* the distortion values are for 640 px */
+    int32_t i;
+    memset(cam, 0, sizeof *cam);
+    (void)vvs_camera_init(cam, o->model, VVS_R(0.94) * w, VVS_R(0.9425) * w,
+                          VVS_R(0.5) * w + VVS_R(3.5), VVS_R(0.5) * h - VVS_R(2.25));
+    cam->width = o->width;
+    cam->height = o->height;
+    switch (o->model) {
+    case VVS_MODEL_BROWN:
+        cam->p[VVS_P_K1] = VVS_R(-0.28);
+        cam->p[VVS_P_K2] = VVS_R(0.09);
+        cam->p[VVS_P_P1] = VVS_R(0.0008);
+        cam->p[VVS_P_P2] = VVS_R(-0.0006);
+        cam->p[VVS_P_K3] = VVS_R(-0.02);
+        break;
+    case VVS_MODEL_WENG:
+        cam->p[VVS_P_G1] = VVS_R(1.5e-6) / s;
+        cam->p[VVS_P_G2] = VVS_R(-1.0e-6) / s;
+        cam->p[VVS_P_G3] = VVS_R(1.0e-6) / s;
+        cam->p[VVS_P_G4] = VVS_R(-0.5e-6) / s;
+        cam->p[VVS_P_KD] = VVS_R(-5e-7) / (s * s);
+        break;
+    case VVS_MODEL_RADIAL:
+        /* barrel: about 8 % at the corners */
+        cam->p[VVS_P_KD] = VVS_R(-5e-7) / (s * s);
+        break;
+    default:
+        break;
+    }
+    for (i = 4; i < VVS_CAM_MAX_PARAMS; i++)
+        if ((o->fix >> i) & 1u)
+            cam->p[i] = VVS_R(0.0);
+}
+
+int32_t vvs_scene_target(const vvs_scene_opts *o, vvs_vec3 *obj, int32_t cap)
+{
+    if (o->rig)
+        return vvs_synth_rig(VVS_R(0.02), obj, cap);
+    return vvs_synth_board(6, 9, VVS_R(0.025), obj, cap);
+}
+
+static void centroid(const vvs_vec3 *obj, int32_t n, vvs_vec3 *c)
+{
+    vvs_real s[3] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)};
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        s[0] += obj[i].x;
+        s[1] += obj[i].y;
+        s[2] += obj[i].z;
+    }
+    c->x = s[0] / (vvs_real)n;
+    c->y = s[1] / (vvs_real)n;
+    c->z = s[2] / (vvs_real)n;
+}
+
+/* VVS_OK when every point of obj[n] is MARGIN_PX inside the image. */
+static vvs_err inside(const vvs_scene_opts *o, const vvs_camera *cam, const vvs_pose *cMo,
+                      const vvs_vec3 *obj, int32_t n)
+{
+    int32_t k;
+    for (k = 0; k < n; k++) {
+        vvs_vec2 pix;
+        vvs_err e = vvs_camera_observe(cam, cMo, &obj[k], &pix);
+        if (e != VVS_OK)
+            return e;
+        if (pix.x < MARGIN_PX || pix.y < MARGIN_PX || pix.x > (vvs_real)(o->width - 9) ||
+            pix.y > (vvs_real)(o->height - 9))
+            return VVS_ERR_NOT_FOUND;
+    }
+    return VVS_OK;
+}
+
+vvs_err vvs_scene_view_pose(const vvs_scene_opts *o, const vvs_camera *cam, const vvs_vec3 *obj,
+                            int32_t nobj, vvs_real tilt_deg, vvs_real az_deg, vvs_real roll_deg,
+                            vvs_pose *cMo)
+{
+    vvs_vec3 c;
+    vvs_real dist = o->rig ? VVS_R(0.30) : VVS_R(0.28);
+    int attempt;
+    vvs_err rc = VVS_ERR_INVALID;
+    if (!o || !cam || !obj || nobj < 1 || !cMo)
+        return VVS_ERR_INVALID;
+    centroid(obj, nobj, &c);
+    dist *= cam->p[VVS_P_PX] / (VVS_R(0.94) * (vvs_real)o->width);
+    for (attempt = 0; attempt < ATTEMPTS; attempt++, dist *= VVS_R(1.08)) {
+        vvs_synth_look_at(&c, dist, tilt_deg, az_deg, roll_deg, cMo);
+        rc = inside(o, cam, cMo, obj, nobj);
+        if (rc == VVS_OK)
+            return VVS_OK;
+    }
+    return rc;
+}
+
+vvs_err vvs_scene_view(const vvs_scene_opts *o, const vvs_camera *cam, const vvs_vec3 *obj,
+                       int32_t nobj, int32_t i, vvs_rng *rng, vvs_pose *cMo)
+{
+    vvs_real frac, tilt, az, roll;
+    if (!o || !rng)
+        return VVS_ERR_INVALID;
+    frac = o->nviews > 1 ? (vvs_real)i / (vvs_real)(o->nviews - 1) : VVS_R(0.5);
+    tilt = VVS_R(10.0) + VVS_R(35.0) * frac; /* 10..45 degrees */
+    az = VVS_R(137.50776) * (vvs_real)i;     /* golden angle: azimuths spread evenly */
+    roll = VVS_R(-15.0) + VVS_R(30.0) * vvs_rng_uniform(rng);
+    if (o->rig) /* the rig is seen from its open side */
+        az = VVS_R(45.0) + VVS_R(40.0) * (vvs_rng_uniform(rng) - VVS_R(0.5));
+    return vvs_scene_view_pose(o, cam, obj, nobj, tilt, az, roll, cMo);
+}
