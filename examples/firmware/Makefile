@@ -140,9 +140,9 @@ $(CORE_OBJ) $(APP_OBJ) $(BENCH_ELF:.elf=.o) $(ELF) $(BENCH_ELF): $(FW_STAMP)
 # and then builds several targets in parallel from them).
 ifneq ($(FW_NO_GEN),1)
 VVS_HDRS := $(wildcard $(VVS_DIR)/include/*.h $(VVS_DIR)/include/vvs/*.h $(VVS_DIR)/src/*.h)
-$(GENDIR)/gen_data: gen_data.c $(VVS_DIR)/examples/common/synth.c $(VVS_CORE_SRC) $(VVS_HDRS)
+$(GENDIR)/gen_data: gen_data.c $(VVS_CORE_SRC) $(VVS_HDRS)
 	@mkdir -p $(dir $@)
-	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) -I$(VVS_DIR)/examples/common $(filter %.c,$^) -lm -o $@
+	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) $(filter %.c,$^) -lm -o $@
 $(DATA_C): $(GENDIR)/gen_data
 	$< > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@
 HOST_DESC = $(shell $(HOSTCC) -dumpmachine) $(notdir $(HOSTCC)) $(shell $(HOSTCC) -dumpversion) -O2 -ffp-contract=off

@@ -3,7 +3,7 @@
  * instruction-count benchmark.
  *
  * The data (fw_data.c) is generated on the host at build time by gen_data.c
- * from examples/common/synth.c, written as exact hex literals of double
+ * with the core's vvs/synth.h, written as exact hex literals of double
  * values wrapped in VVS_R(), so a float build rounds the very same numbers.
  * The expected results (fw_expect_<real>.c) come from running
  * fw_problem.c on the host in the same precision (gen_expect.c).

@@ -4,7 +4,8 @@
  * A RADIAL camera (the paper's model) of 640 x 480 pixels, a 9 x 6
  * chessboard with 25 mm squares, seen once for the pose problem and from
  * five poses for the calibration, 0.2 px Gaussian noise from a fixed seed
- * (examples/common/synth.c), so every build writes the same bytes.
+ * (the core's vvs/synth.h, built here in double), so every build writes
+ * the same bytes.
  * Values are written as exact hex literals inside VVS_R(): a float build
  * rounds the same doubles to nearest.
  *
@@ -12,7 +13,7 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
-#include "synth.h"
+#include "vvs/synth.h"
 
 #define NPTS 54
 #define NVIEWS 5
@@ -67,16 +68,16 @@ static void die(const char *what)
 
 /* cMo of a board view; points observed with noise, all inside the image */
 static void view(const vvs_camera *cam, const vvs_vec3 *obj, double dist, double tilt, double az,
-                 double roll, synth_rng *rng, vvs_pose *truth, vvs_point *pts)
+                 double roll, vvs_rng *rng, vvs_pose *truth, vvs_point *pts)
 {
     vvs_vec3 c;
     c.x = VVS_R(0.1);
     c.y = VVS_R(0.0625);
     c.z = VVS_R(0.0);
-    synth_look_at(&c, dist, tilt, az, roll, truth);
-    if (synth_observe(cam, truth, obj, NPTS, NOISE_PX, rng, pts) != VVS_OK)
+    vvs_synth_look_at(&c, (vvs_real)dist, (vvs_real)tilt, (vvs_real)az, (vvs_real)roll, truth);
+    if (vvs_synth_observe(cam, truth, obj, NPTS, (vvs_real)NOISE_PX, rng, pts) != VVS_OK)
         die("a point is not observable");
-    if (synth_count_inside(pts, NPTS, cam->width, cam->height) != NPTS)
+    if (vvs_synth_count_inside(pts, NPTS, cam->width, cam->height) != NPTS)
         die("a point falls outside the image");
 }
 
@@ -92,7 +93,7 @@ int main(void)
     vvs_camera cam;
     vvs_pose truth, guess, calib_truth[NVIEWS];
     vvs_real V[6];
-    synth_rng rng;
+    vvs_rng rng;
     int v;
 
     if (vvs_camera_init(&cam, VVS_MODEL_RADIAL, VVS_R(800.0), VVS_R(801.5), VVS_R(323.25),
@@ -101,9 +102,9 @@ int main(void)
     cam.width = 640;
     cam.height = 480;
     cam.p[VVS_P_KD] = VVS_R(-1.5e-7); /* 1/px^2: Kd r^2 = -0.024 at the corner (r = 400 px), -9.6 px */
-    if (synth_board(6, 9, 0.025, obj, NPTS) != NPTS)
+    if (vvs_synth_board(6, 9, VVS_R(0.025), obj, NPTS) != NPTS)
         die("board");
-    synth_seed(&rng, 20260613u);
+    vvs_rng_seed(&rng, 20260613u);
     view(&cam, obj, 0.5, 22.0, 35.0, 8.0, &rng, &truth, pose_pts);
     /* the guess: the true pose moved by a fixed camera twist (3-4 cm, 3-5 deg) */
     V[0] = VVS_R(0.03);

@@ -95,7 +95,7 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
         }
         if (img.width > work_width) {
             vvs_real *nw;
-            work_len = TRACK_WORK_LEN(img.width, t->rows, t->cols);
+            work_len = VVS_DETECT_WORK_LEN(img.width, t->rows, t->cols);
             nw = realloc(work, work_len * sizeof *work);
             if (!nw) {
                 image_free(&img);
@@ -108,7 +108,7 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
         view = image_view(&img);
         view_name(&g_detected, paths[i], r->name);
         t0 = cli_now_ms();
-        e = track_detect(&view, (size_t)img.width * (size_t)img.height, t, NULL, work, work_len,
+        e = vvs_detect_target(&view, (size_t)img.width * (size_t)img.height, t, NULL, work, work_len,
                          pts, npts, &r->info);
         r->ms = cli_now_ms() - t0;
         image_free(&img);

@@ -15,7 +15,7 @@
 #include "pts.h"
 #include "vvs/target.h"
 #include "vvs/detect.h"
-#include "track.h"
+#include "vvs/track.h"
 
 #define CLI_STR_(x) #x
 #define CLI_STR(x) CLI_STR_(x) /* a macro's value as a string literal */
@@ -98,7 +98,7 @@ typedef struct cli_image_result {
     char detail[160];          /* why not found, or a remark ("symmetric board: ...") */
     int32_t view;              /* index of its view in the point set, -1 if none */
     int32_t n;                 /* points found */
-    track_detect_info info;    /* the detector's account */
+    vvs_detect_info info;    /* the detector's account */
     double ms;                 /* detection time, milliseconds */
 } cli_image_result;
 

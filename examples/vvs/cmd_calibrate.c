@@ -333,13 +333,13 @@ int cmd_calibrate(int argc, char **argv)
                         truth_cam.height = sc.height > 0 ? sc.height : 480;
                     }
                 } else {
-                    scene_opts so;
+                    vvs_scene_opts so;
                     memset(&so, 0, sizeof so);
                     so.model = model;
                     so.fix = fix;
                     so.width = sc.width > 0 ? sc.width : 640;
                     so.height = sc.height > 0 ? sc.height : 480;
-                    scene_truth_camera(&so, &truth_cam);
+                    vvs_scene_truth_camera(&so, &truth_cam);
                 }
                 sc.target = target;
                 sc.cam = truth_cam;

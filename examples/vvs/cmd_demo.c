@@ -112,7 +112,7 @@ static void print_solver(const vvs_report *rep)
 
 int cmd_demo(int argc, char **argv)
 {
-    scene_opts o;
+    vvs_scene_opts o;
     vvs_camera truth, cam;
     vvs_pose poses_true[DEMO_VIEWS + 1], poses[DEMO_VIEWS];
     vvs_view views[DEMO_VIEWS];
@@ -151,11 +151,11 @@ int cmd_demo(int argc, char **argv)
     o.model = VVS_MODEL_BROWN;
     o.fix = 1u << VVS_P_K3; /* brown:k1k2p1p2, the tool's default */
     o.nviews = DEMO_VIEWS;
-    o.noise_px = 0.2;
+    o.noise_px = VVS_R(0.2);
     o.seed = seed;
     o.width = 640;
     o.height = 480;
-    scene_truth_camera(&o, &truth);
+    vvs_scene_truth_camera(&o, &truth);
     pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
     rc = scene_make(&o, &truth, &g_set, poses_true, NULL);
     if (rc != VVS_OK) {
@@ -214,13 +214,14 @@ int cmd_demo(int argc, char **argv)
         static vvs_point pts[SCENE_MAX_OBJ];
         vvs_pose est;
         vvs_real amb = VVS_R(0.0);
-        synth_rng rng;
-        int32_t nobj = scene_target(&o, obj, SCENE_MAX_OBJ);
+        vvs_rng rng;
+        int32_t nobj = vvs_scene_target(&o, obj, SCENE_MAX_OBJ);
         printf("\n2. Pose: a new view (tilt 30 deg), no initial guess, calibrated camera\n");
-        synth_seed(&rng, seed + 1);
-        rc = scene_view_pose(&o, &truth, obj, nobj, 0, 1, 30.0, 200.0, 5.0, &poses_true[DEMO_VIEWS]);
+        vvs_rng_seed(&rng, seed + 1);
+        rc = vvs_scene_view_pose(&o, &truth, obj, nobj, VVS_R(30.0), VVS_R(200.0), VVS_R(5.0),
+                                 &poses_true[DEMO_VIEWS]);
         if (rc == VVS_OK)
-            rc = synth_observe(&truth, &poses_true[DEMO_VIEWS], obj, nobj, 0.2, &rng, pts);
+            rc = vvs_synth_observe(&truth, &poses_true[DEMO_VIEWS], obj, nobj, VVS_R(0.2), &rng, pts);
         if (rc == VVS_OK)
             rc = vvs_pose_estimate(&cam, pts, nobj, NULL, &est, &rep, &amb);
         if (rc != VVS_OK) {
@@ -235,7 +236,7 @@ int cmd_demo(int argc, char **argv)
 
     /* --- 3. the paper: radial model, one image of the 3-D rig ----------- */
     {
-        scene_opts r = o;
+        vvs_scene_opts r = o;
         vvs_camera rtruth, rcam;
         vvs_pose rpose_true, rpose;
         vvs_view rview;
@@ -246,7 +247,7 @@ int cmd_demo(int argc, char **argv)
         r.seed = seed + 2;
         printf("\n3. The paper's set-up: one image of its three-plane rig (192 points),\n"
                "   its radial model (Kd in 1/px^2, at the observed pixel), 0.2 px noise\n");
-        scene_truth_camera(&r, &rtruth);
+        vvs_scene_truth_camera(&r, &rtruth);
         pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
         rc = scene_make(&r, &rtruth, &g_set, &rpose_true, NULL);
         if (rc != VVS_OK) {

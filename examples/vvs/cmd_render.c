@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "image_io.h"
-#include "synth.h"
+#include "vvs/synth.h"
 #include "targetspec.h"
 #include "vvs/render.h"
 
@@ -219,7 +219,7 @@ int cmd_render(int argc, char **argv)
         vvs_target_point(&t, t.rows * t.cols - 1, &c);
         c.x *= VVS_R(0.5);
         c.y *= VVS_R(0.5);
-        synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &cMo);
+        vvs_synth_look_at(&c, (vvs_real)lv[0], (vvs_real)lv[1], (vvs_real)lv[2], (vvs_real)lv[3], &cMo);
     }
     if (cam.width == 0) {
         cam.width = w;

@@ -36,12 +36,12 @@ int cmd_synth(int argc, char **argv)
     const char *output = NULL, *model_spec = CLI_DEFAULT_MODEL, *target = "board";
     const char *views_s = NULL, *noise_s = NULL, *seed_s = NULL, *image_s = NULL, *truth = NULL;
     int json = 0, guess = 0, i;
-    scene_opts o;
+    vvs_scene_opts o;
     vvs_camera cam;
     static pts_set set;
     vvs_point *storage;
     vvs_pose *poses;
-    synth_rng grng;
+    vvs_rng grng;
     vvs_err rc;
     diag d;
     FILE *rep;
@@ -89,7 +89,7 @@ int cmd_synth(int argc, char **argv)
         return CLI_USAGE;
     memset(&o, 0, sizeof o);
     o.nviews = 12;
-    o.noise_px = 0.2;
+    o.noise_px = VVS_R(0.2);
     o.seed = 2001;
     o.width = 640;
     o.height = 480;
@@ -115,7 +115,7 @@ int cmd_synth(int argc, char **argv)
             cli_error(cmd, "--noise: a number >= 0, got '%s'", noise_s);
             return CLI_USAGE;
         }
-        o.noise_px = (double)n;
+        o.noise_px = (vvs_real)n;
     }
     if (seed_s) {
         long n;
@@ -144,7 +144,7 @@ int cmd_synth(int argc, char **argv)
         o.height = (int32_t)h;
     }
 
-    scene_truth_camera(&o, &cam);
+    vvs_scene_truth_camera(&o, &cam);
     storage = malloc((size_t)o.nviews * SCENE_MAX_OBJ * sizeof *storage);
     poses = malloc((size_t)o.nviews * sizeof *poses);
     if (!storage || !poses) {
@@ -154,7 +154,7 @@ int cmd_synth(int argc, char **argv)
         return CLI_USAGE;
     }
     pts_init(&set, storage, o.nviews * SCENE_MAX_OBJ);
-    synth_seed(&grng, o.seed ^ 0x5eedULL);
+    vvs_rng_seed(&grng, o.seed ^ 0x5eedULL);
     rc = scene_make(&o, &cam, &set, poses, guess ? &grng : NULL);
     if (rc != VVS_OK) {
         cli_error(cmd, "cannot make the scene: %s", vvs_strerror(rc));

@@ -17,7 +17,7 @@
 #include "scene.h"
 #include "source.h"
 #include "targetspec.h"
-#include "track.h"
+#include "vvs/track.h"
 
 #define DEFAULT_TARGET "chessboard:9x6:0.025"
 #define DEFAULT_SYNTH_FRAMES 300
@@ -95,8 +95,8 @@ int cmd_track(int argc, char **argv)
     src_config sc;
     vvs_target t;
     vvs_camera cam;
-    track_opts to;
-    tracker tr;
+    vvs_track_opts to;
+    vvs_tracker tr;
     vvs_real *work = NULL;
     vvs_point *pts = NULL, *tmp = NULL;
     vvs_vec2 *pred = NULL;
@@ -171,12 +171,12 @@ int cmd_track(int argc, char **argv)
         if (cli_load_camera(cmd, camera, intr, &cam) != 0)
             return CLI_USAGE;
     } else if (sc.kind == SRC_SYNTHETIC) {
-        scene_opts so;
+        vvs_scene_opts so;
         memset(&so, 0, sizeof so);
         so.model = VVS_MODEL_BROWN;
         so.width = sc.width > 0 ? sc.width : 640;
         so.height = sc.height > 0 ? sc.height : 480;
-        scene_truth_camera(&so, &cam);
+        vvs_scene_truth_camera(&so, &cam);
     } else {
         cli_error(cmd, "--camera FILE (or --intrinsics) is required with a camera or images");
         return CLI_USAGE;
@@ -242,7 +242,7 @@ int cmd_track(int argc, char **argv)
 
     while (!g_stop && (max_frames < 0 || st.frames < max_frames)) {
         src_frame f;
-        track_result r;
+        vvs_track_result r;
         diag d;
         double t_pose, lat, age = -1.0, erot = -1.0, etr = -1.0;
         vvs_err e = src_next(&f, (int32_t)timeout_ms, &d);
@@ -266,7 +266,7 @@ int cmd_track(int argc, char **argv)
         consecutive_timeouts = 0;
         if (f.image.width > fw) {
             vvs_real *nw;
-            size_t wl = TRACK_WORK_LEN(f.image.width, t.rows, t.cols);
+            size_t wl = VVS_TRACK_WORK_LEN(f.image.width, t.rows, t.cols);
             nw = realloc(work, wl * sizeof *work);
             if (!nw) {
                 src_release(&f);
@@ -277,11 +277,9 @@ int cmd_track(int argc, char **argv)
             fw = f.image.width;
             fh = f.image.height;
             if (st.frames == 0) {
-                e = tracker_init(&tr, &t, &cam, &to, work, wl, pts, tmp, pred, t.rows * t.cols);
+                e = vvs_tracker_init(&tr, &t, &cam, &to, work, wl, pts, tmp, pred, t.rows * t.cols);
             } else {
-                tr.work = work;
-                tr.work_len = wl;
-                tracker_reset(&tr);
+                e = vvs_tracker_set_work(&tr, work, wl);
             }
             if (e != VVS_OK) {
                 src_release(&f);
@@ -293,7 +291,7 @@ int cmd_track(int argc, char **argv)
                                 "calibrated at %dx%d\n",
                         (int)f.image.width, (int)f.image.height, (int)cam.width, (int)cam.height);
         }
-        tracker_step(&tr, &f.image, SIZE_MAX, &r);
+        vvs_tracker_step(&tr, &f.image, SIZE_MAX, &r);
         t_pose = cli_now_ms();
         lat = t_pose - f.t_ms;
         if (sc.kind == SRC_V4L2 || sc.kind == SRC_LIBCAMERA)
@@ -309,10 +307,10 @@ int cmd_track(int argc, char **argv)
             if (age > st.age_max)
                 st.age_max = age;
         }
-        if (r.state == TRACK_LOST) {
+        if (r.state == VVS_TRACK_LOST) {
             st.lost++;
         } else {
-            if (r.state == TRACK_TRACKED)
+            if (r.state == VVS_TRACK_TRACKED)
                 st.tracked++;
             else
                 st.detected++;
@@ -347,18 +345,18 @@ int cmd_track(int argc, char **argv)
                 json_str(&w, f.path);
             }
             json_key(&w, "state");
-            json_str(&w, track_state_name(r.state));
+            json_str(&w, vvs_track_state_name(r.state));
             json_key(&w, "status");
             json_str(&w, cli_status_name(r.status));
             json_key(&w, "pose");
-            if (r.state != TRACK_LOST)
+            if (r.state != VVS_TRACK_LOST)
                 print_pose_json(&w, &r.pose);
             else
                 json_null(&w);
             json_key(&w, "rms_px");
-            json_num(&w, r.state != TRACK_LOST ? (double)r.err.rms_px : (double)NAN);
+            json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.rms_px : (double)NAN);
             json_key(&w, "max_px");
-            json_num(&w, r.state != TRACK_LOST ? (double)r.err.max_px : (double)NAN);
+            json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.max_px : (double)NAN);
             json_key(&w, "iterations");
             json_int(&w, (long)r.iterations);
             json_key(&w, "termination");
@@ -390,8 +388,8 @@ int cmd_track(int argc, char **argv)
         } else if (!quiet) {
             vvs_real v[6];
             printf("%6lu %9.3f %-8s", (unsigned long)f.sequence, (double)f.timestamp_ns * 1e-9,
-                   track_state_name(r.state));
-            if (r.state == TRACK_LOST) {
+                   vvs_track_state_name(r.state));
+            if (r.state == VVS_TRACK_LOST) {
                 printf(" %8s %4s %8.2f  %s", "-", "-", lat,
                        r.status == VVS_ERR_NOT_FOUND ? "target not found" : vvs_strerror(r.status));
             } else {

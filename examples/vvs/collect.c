@@ -38,7 +38,7 @@ int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *
     pts_init(&g_collected, storage, o->nviews * n);
     while (g_collected.nviews < o->nviews && st->frames < o->max_frames) {
         src_frame f;
-        track_detect_info info;
+        vvs_detect_info info;
         diag d;
         vvs_err e = src_next(&f, o->timeout_ms, &d);
         int32_t v, keep = 1;
@@ -57,7 +57,7 @@ int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *
         st->frames++;
         if (f.image.width > width) {
             vvs_real *nw;
-            work_len = TRACK_WORK_LEN(f.image.width, t->rows, t->cols);
+            work_len = VVS_DETECT_WORK_LEN(f.image.width, t->rows, t->cols);
             nw = realloc(work, work_len * sizeof *work);
             if (!nw) {
                 src_release(&f);
@@ -71,7 +71,7 @@ int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *
             g_collected.width = f.image.width;
             g_collected.height = f.image.height;
         }
-        e = track_detect(&f.image, SIZE_MAX, t, NULL, work, work_len, pts, n, &info);
+        e = vvs_detect_target(&f.image, SIZE_MAX, t, NULL, work, work_len, pts, n, &info);
         if (e != VVS_OK) {
             st->not_found++;
             src_release(&f);

@@ -106,7 +106,7 @@ int src_args_apply(const char *cmd, const src_args *a, src_config *c)
             return -1;
         }
         c->fps = (uint32_t)n;
-        c->motion.fps = (double)n;
+        c->motion.fps = (vvs_real)n;
     }
     if ((a->noise || a->blur || a->seed || a->speed || a->supersample) && c->kind != SRC_SYNTHETIC) {
         cli_error(cmd, "--noise, --blur, --seed, --speed and --supersample apply to --synthetic "
@@ -147,7 +147,7 @@ int src_args_apply(const char *cmd, const src_args *a, src_config *c)
             cli_error(cmd, "--speed: a factor in (0, 100], got '%s'", a->speed);
             return -1;
         }
-        c->motion.speed = (double)x;
+        c->motion.speed = (vvs_real)x;
     }
     return 0;
 }
@@ -163,7 +163,7 @@ static struct {
     vvs_libcamera lc;
 #endif
     uint8_t *mem;
-    motion_scene scene;
+    vvs_motion_scene scene;
     vvs_real *work;
     /* images */
     glob_t g;
@@ -285,14 +285,14 @@ int src_open(const char *cmd, const src_config *c, char *desc, size_t cap)
         S.fake.config.mem_len = len;
         S.fake.config.width = w;
         S.fake.config.height = h;
-        S.fake.config.render = motion_render;
+        S.fake.config.render = vvs_motion_render;
         S.fake.config.render_user = &S.scene;
         S.cap = vvs_fake_capture(&S.fake);
         want.width = w;
         want.height = h;
         want.buffers = 2;
         if (!want.rate_num) {
-            want.rate_num = c->motion.fps > 0.0 ? (uint32_t)(c->motion.fps + 0.5) : 30u;
+            want.rate_num = c->motion.fps > VVS_R(0.0) ? (uint32_t)(c->motion.fps + VVS_R(0.5)) : 30u;
             want.rate_den = 1;
         }
         e = vvs_capture_open(&S.cap, "synthetic", &want, &got);
@@ -443,7 +443,7 @@ vvs_err src_next(src_frame *f, int32_t timeout_ms, diag *d)
         f->dropped = f->vf.dropped;
         if (S.kind == SRC_SYNTHETIC) {
             f->has_truth = 1;
-            motion_pose(&S.scene.motion, &S.scene.target, &S.scene.cam, f->sequence, &f->truth);
+            vvs_motion_pose(&S.scene.motion, &S.scene.target, &S.scene.cam, f->sequence, &f->truth);
         }
     }
     f->t_ms = cli_now_ms();

@@ -5,7 +5,7 @@
 #define VVS_CLI_SOURCE_H
 
 #include "cli.h"
-#include "motion.h"
+#include "vvs/synth.h"
 #include "vvs/capture.h"
 
 typedef enum src_kind {
@@ -27,7 +27,7 @@ typedef struct src_config {
     /* synthetic only */
     vvs_target target;
     vvs_camera cam;         /* its width x height is the frame size */
-    motion_opts motion;
+    vvs_motion_opts motion;
     vvs_render_opts render;
 } src_config;
 

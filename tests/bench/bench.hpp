@@ -5,7 +5,7 @@
  * - A *cell* is one problem family at one size (pose of the board at N = 54,
  *   calibration from 20 brown views at 0.5 px, ...).  Every contender of a
  *   cell solves exactly the same point sets (made once from fixed seeds by
- *   problems.cpp through examples/common/synth.h, rounded to float so that
+ *   problems.cpp through vvs/synth.h, rounded to float so that
  *   OpenCV's float-only calibrateCamera sees the same numbers as the others).
  * - A *run* is one contender on one cell: prepare(i) resets the state of call
  *   i outside the measurement (the initial pose, the initial camera), call(i)
@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "synth.h"
+#include "vvs/synth.h"
 
 namespace bench {
 

@@ -76,12 +76,12 @@ static bool view_pose(const vvs_camera &cam, const std::vector<vvs_vec3> &obj, d
 {
     std::vector<vvs_point> pts(obj.size());
     vvs_vec3 c = centroid(obj);
-    synth_rng quiet;
-    synth_seed(&quiet, 0);
+    vvs_rng quiet;
+    vvs_rng_seed(&quiet, 0);
     dist *= cam.p[VVS_P_PX] / (0.94 * 640.0);
     for (int attempt = 0; attempt < 40; attempt++, dist *= 1.08) {
-        synth_look_at(&c, dist, tilt, az, roll, cMo);
-        if (synth_observe(&cam, cMo, obj.data(), (int32_t)obj.size(), 0.0, &quiet, pts.data()) != VVS_OK)
+        vvs_synth_look_at(&c, dist, tilt, az, roll, cMo);
+        if (vvs_synth_observe(&cam, cMo, obj.data(), (int32_t)obj.size(), 0.0, &quiet, pts.data()) != VVS_OK)
             continue;
         bool inside = true;
         for (const vvs_point &p : pts)
@@ -96,7 +96,7 @@ static bool view_pose(const vvs_camera &cam, const std::vector<vvs_vec3> &obj, d
 static std::vector<vvs_vec3> target(bool planar)
 {
     std::vector<vvs_vec3> obj(256);
-    int32_t n = planar ? synth_board(6, 9, 0.025, obj.data(), 256) : synth_rig(0.02, obj.data(), 256);
+    int32_t n = planar ? vvs_synth_board(6, 9, 0.025, obj.data(), 256) : vvs_synth_rig(0.02, obj.data(), 256);
     obj.resize((size_t)n);
     for (vvs_vec3 &p : obj) {
         p.x = fl(p.x);
@@ -112,13 +112,13 @@ static void rot_axis_angle(const double u[3], double a, vvs_mat3 *R)
     vvs_rotvec_to_mat(&r, R);
 }
 
-static void unit_dir(synth_rng *rng, double u[3])
+static void unit_dir(vvs_rng *rng, double u[3])
 {
     double n;
     do {
-        u[0] = synth_gauss(rng);
-        u[1] = synth_gauss(rng);
-        u[2] = synth_gauss(rng);
+        u[0] = vvs_rng_gauss(rng);
+        u[1] = vvs_rng_gauss(rng);
+        u[2] = vvs_rng_gauss(rng);
         n = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     } while (n < 1e-6);
     for (int k = 0; k < 3; k++)
@@ -141,10 +141,10 @@ PoseProblem make_pose_problem(bool planar, int n, int trials)
     for (int i = 0; i < nb; i++)
         perm[(size_t)i] = i;
     {
-        synth_rng r;
-        synth_seed(&r, planar ? 0xB0A2Du : 0x416u);
+        vvs_rng r;
+        vvs_rng_seed(&r, planar ? 0xB0A2Du : 0x416u);
         for (int i = nb - 1; i > 0; i--) {
-            int j = (int)(synth_uniform(&r) * (i + 1));
+            int j = (int)(vvs_rng_uniform(&r) * (i + 1));
             std::swap(perm[(size_t)i], perm[(size_t)j]);
         }
     }
@@ -153,11 +153,11 @@ PoseProblem make_pose_problem(bool planar, int n, int trials)
         obj[(size_t)k] = base[(size_t)perm[(size_t)(k % nb)]];
     for (int t = 0; t < trials; t++) {
         PoseTrial T;
-        synth_rng g;
-        synth_seed(&g, mix(planar ? 11 : 12, (uint64_t)t));
-        double tilt = 10.0 + 35.0 * synth_uniform(&g);
-        double az = planar ? kGolden * t : 45.0 + 40.0 * (synth_uniform(&g) - 0.5);
-        double roll = -15.0 + 30.0 * synth_uniform(&g);
+        vvs_rng g;
+        vvs_rng_seed(&g, mix(planar ? 11 : 12, (uint64_t)t));
+        double tilt = 10.0 + 35.0 * vvs_rng_uniform(&g);
+        double az = planar ? kGolden * t : 45.0 + 40.0 * (vvs_rng_uniform(&g) - 0.5);
+        double roll = -15.0 + 30.0 * vvs_rng_uniform(&g);
         if (!view_pose(P.cam, base, planar ? 0.28 : 0.30, tilt, az, roll, &T.truth)) {
             std::fprintf(stderr, "bench: no pose for %s trial %d\n", P.id.c_str(), t);
             std::exit(2);
@@ -181,10 +181,10 @@ PoseProblem make_pose_problem(bool planar, int n, int trials)
         T.guess.t.y += 0.05 * tn * d[1];
         T.guess.t.z += 0.05 * tn * d[2];
         /* observations: the noise depends on N too */
-        synth_rng noise;
-        synth_seed(&noise, mix(mix(planar ? 21 : 22, (uint64_t)n), (uint64_t)t));
+        vvs_rng noise;
+        vvs_rng_seed(&noise, mix(mix(planar ? 21 : 22, (uint64_t)n), (uint64_t)t));
         T.pts.resize((size_t)n);
-        if (synth_observe(&P.cam, &T.truth, obj.data(), n, 0.5, &noise, T.pts.data()) != VVS_OK) {
+        if (vvs_synth_observe(&P.cam, &T.truth, obj.data(), n, 0.5, &noise, T.pts.data()) != VVS_OK) {
             std::fprintf(stderr, "bench: observe failed for %s\n", P.id.c_str());
             std::exit(2);
         }
@@ -209,20 +209,20 @@ CalibProblem make_calib_problem(vvs_model model, int views, double noise_px)
     P.noise_px = noise_px;
     P.truth = truth_camera(model);
     std::vector<vvs_vec3> obj = target(true);
-    synth_rng rng;
-    synth_seed(&rng, mix(mix((uint64_t)model, (uint64_t)(noise_px * 1000.0)), (uint64_t)views));
+    vvs_rng rng;
+    vvs_rng_seed(&rng, mix(mix((uint64_t)model, (uint64_t)(noise_px * 1000.0)), (uint64_t)views));
     for (int i = 0; i < views; i++) {
         double frac = views > 1 ? (double)i / (double)(views - 1) : 0.5;
         double tilt = 10.0 + 35.0 * frac;
         double az = kGolden * i;
-        double roll = -15.0 + 30.0 * synth_uniform(&rng);
+        double roll = -15.0 + 30.0 * vvs_rng_uniform(&rng);
         vvs_pose cMo;
         if (!view_pose(P.truth, obj, 0.28, tilt, az, roll, &cMo)) {
             std::fprintf(stderr, "bench: no view pose for %s view %d\n", P.id.c_str(), i);
             std::exit(2);
         }
         std::vector<vvs_point> pts(obj.size());
-        if (synth_observe(&P.truth, &cMo, obj.data(), (int32_t)obj.size(), noise_px, &rng, pts.data()) != VVS_OK) {
+        if (vvs_synth_observe(&P.truth, &cMo, obj.data(), (int32_t)obj.size(), noise_px, &rng, pts.data()) != VVS_OK) {
             std::fprintf(stderr, "bench: observe failed for %s\n", P.id.c_str());
             std::exit(2);
         }

@@ -32,16 +32,16 @@ void tu_camera(vvs_model model, vvs_camera *cam)
 }
 
 int32_t tu_board_view(const vvs_camera *cam, double distance, double tilt, double az, double roll,
-                      double noise, synth_rng *rng, vvs_point *pts, vvs_pose *truth)
+                      double noise, vvs_rng *rng, vvs_point *pts, vvs_pose *truth)
 {
     vvs_vec3 obj[54];
     vvs_vec3 c;
-    int32_t n = synth_board(6, 9, 0.025, obj, 54);
+    int32_t n = vvs_synth_board(6, 9, VVS_R(0.025), obj, 54);
     c.x = VVS_R(0.1);
     c.y = VVS_R(0.0625);
     c.z = VVS_R(0.0);
-    synth_look_at(&c, distance, tilt, az, roll, truth);
-    if (synth_observe(cam, truth, obj, n, noise, rng, pts) != VVS_OK)
+    vvs_synth_look_at(&c, (vvs_real)distance, (vvs_real)tilt, (vvs_real)az, (vvs_real)roll, truth);
+    if (vvs_synth_observe(cam, truth, obj, n, (vvs_real)noise, rng, pts) != VVS_OK)
         return 0;
     return n;
 }

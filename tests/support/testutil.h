@@ -3,14 +3,14 @@
 #define VVS_TESTUTIL_H
 
 #include "vvs.h"
-#include "synth.h"
+#include "vvs/synth.h"
 
 /* A realistic camera of each model (640x480, px ~ 600). */
 void tu_camera(vvs_model model, vvs_camera *cam);
 
 /* A 9x6 board (25 mm) seen from a look-at pose; returns point count. */
 int32_t tu_board_view(const vvs_camera *cam, double distance, double tilt, double az, double roll,
-                      double noise, synth_rng *rng, vvs_point *pts, vvs_pose *truth);
+                      double noise, vvs_rng *rng, vvs_point *pts, vvs_pose *truth);
 
 /* Fills a canary pattern before and after a buffer region and checks it. */
 #define TU_CANARY 0xA5u

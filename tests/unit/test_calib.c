@@ -26,9 +26,9 @@ static vvs_real g_work[VVS_CALIB_WORK_LEN(NV) + 64];
 
 static void make_views(const vvs_camera *cam, int32_t nv, double noise, uint64_t seed)
 {
-    synth_rng rng;
+    vvs_rng rng;
     int32_t v;
-    synth_seed(&rng, seed);
+    vvs_rng_seed(&rng, seed);
     for (v = 0; v < nv; v++) {
         int32_t n = tu_board_view(cam, 0.4 + 0.03 * (v % 4), 12.0 + 3.0 * v, 37.0 * v, 20.0 * v, noise,
                                   &rng, g_pts[v], &g_truth[v]);

@@ -248,22 +248,22 @@ static void perturb(vvs_pose *p)
 
 static void build(int base)
 {
-    synth_rng rng;
+    vvs_rng rng;
     int32_t v;
-    synth_seed(&rng, 17);
+    vvs_rng_seed(&rng, 17);
     memset(g_pts, 0, sizeof g_pts);
     memset(&g_opts, 0, sizeof g_opts);
     g_nulls = 0;
     tu_camera(base == B_BROWN ? VVS_MODEL_BROWN : VVS_MODEL_PERSPECTIVE, &g_truecam);
     if (base == B_RIG) {
         vvs_vec3 rig[NRIG], c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
-        int32_t n = synth_rig(0.015, rig, NRIG);
-        synth_look_at(&c, 0.6, 30.0, 225.0, 10.0, &g_truth[0]);
+        int32_t n = vvs_synth_rig(VVS_R(0.015), rig, NRIG);
+        vvs_synth_look_at(&c, VVS_R(0.6), VVS_R(30.0), VVS_R(225.0), VVS_R(10.0), &g_truth[0]);
         vvs_vec3 mix[NRIG];
         int32_t k;
         for (k = 0; k < n; k++)
             mix[k] = rig[(k * 37) % n]; /* any prefix spans the three planes */
-        assert_int_equal(synth_observe(&g_truecam, &g_truth[0], mix, n, 0.0, &rng, g_pts[0]), VVS_OK);
+        assert_int_equal(vvs_synth_observe(&g_truecam, &g_truth[0], mix, n, VVS_R(0.0), &rng, g_pts[0]), VVS_OK);
         g_n[0] = n;
         g_nv = 1;
     } else {
@@ -311,9 +311,9 @@ static void set_pose_bad(vvs_pose *p, int what_r, vvs_real x)
 /* re-observe view v's object points through the true camera and pose */
 static void reobserve(int32_t v, const vvs_vec3 *obj, int32_t n)
 {
-    synth_rng rng;
-    synth_seed(&rng, 5);
-    assert_int_equal(synth_observe(&g_truecam, &g_truth[v], obj, n, 0.0, &rng, g_pts[v]), VVS_OK);
+    vvs_rng rng;
+    vvs_rng_seed(&rng, 5);
+    assert_int_equal(vvs_synth_observe(&g_truecam, &g_truth[v], obj, n, VVS_R(0.0), &rng, g_pts[v]), VVS_OK);
     g_n[v] = n;
 }
 
@@ -385,7 +385,7 @@ static void mutate(const row *r)
         break;
     case M_THIN: {
         vvs_vec3 obj[54];
-        synth_board(6, 9, 0.025, obj, 54);
+        vvs_synth_board(6, 9, VVS_R(0.025), obj, 54);
         for (k = 0; k < 54; k++)
             obj[k].z = (k % 2 ? d : -d);
         reobserve(0, obj, 54);
@@ -393,7 +393,7 @@ static void mutate(const row *r)
     }
     case M_MIXED: {
         vvs_vec3 rig[NRIG], obj[NRIG];
-        int32_t n = synth_rig(0.015, rig, NRIG);
+        int32_t n = vvs_synth_rig(VVS_R(0.015), rig, NRIG);
         for (k = 0; k < r->i; k++)
             obj[k] = rig[(k * 37) % n]; /* spread over the three planes */
         reobserve(0, obj, r->i);

@@ -103,7 +103,7 @@ static int render(const view *v)
     c.x = (vvs_real)((v->cols - 1) * s / 2);
     c.y = (vvs_real)((v->rows - 1) * s / 2);
     c.z = VVS_R(0.0);
-    synth_look_at(&c, dist, v->tilt, v->az, v->roll, &P);
+    vvs_synth_look_at(&c, (vvs_real)dist, (vvs_real)(v->tilt), (vvs_real)(v->az), (vvs_real)(v->roll), &P);
     memset(&o, 0, sizeof o);
     o.noise_sigma = (vvs_real)v->noise;
     o.blur_sigma = (vvs_real)v->blur;
@@ -121,15 +121,12 @@ static int render(const view *v)
                                        g_truth, MAXR * MAXC),
                      VVS_OK);
     for (k = 0; k < 4; k++) {
-        vvs_vec3 X, Xc;
-        vvs_vec2 xn, pix;
+        vvs_vec3 X;
+        vvs_vec2 pix;
         X.x = (vvs_real)((k & 1) ? v->cols * s : -s);
         X.y = (vvs_real)((k & 2) ? v->rows * s : -s);
         X.z = VVS_R(0.0);
-        vvs_pose_apply(&P, &X, &Xc);
-        xn.x = Xc.x / Xc.z;
-        xn.y = Xc.y / Xc.z;
-        assert_int_equal(vvs_camera_distort(&cam, &xn, &pix), VVS_OK);
+        assert_int_equal(vvs_camera_observe(&cam, &P, &X, &pix), VVS_OK);
         if (!((double)pix.x >= IN_FRAME_PX && (double)pix.x <= W - 1 - IN_FRAME_PX &&
               (double)pix.y >= IN_FRAME_PX && (double)pix.y <= H - 1 - IN_FRAME_PX))
             inside = 0;
@@ -356,7 +353,7 @@ static void test_pixel_stride(void **state)
     vvs_point first[54];
     vvs_image im = plain();
     view v;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t x, y, stride = 2 * W + 64;
     (void)state;
     memset(&v, 0, sizeof v);
@@ -371,11 +368,11 @@ static void test_pixel_stride(void **state)
     assert_true(render(&v));
     assert_int_equal(detect(&im, 6, 9, NULL), VVS_OK);
     memcpy(first, g_pts, sizeof first);
-    synth_seed(&rng, 7);
+    vvs_rng_seed(&rng, 7);
     for (y = 0; y < H; y++)
         for (x = 0; x < stride; x++)
             g_yuyv[y * stride + x] =
-                (uint8_t)((x & 1) || x >= 2 * W ? synth_uniform(&rng) * 256.0 : g_img[y * W + x / 2]);
+                (uint8_t)((x & 1) || x >= 2 * W ? (double)vvs_rng_uniform(&rng) * 256.0 : g_img[y * W + x / 2]);
     im.data = g_yuyv;
     im.stride = stride;
     im.pixel_stride = 2;
@@ -402,7 +399,7 @@ static void expect_not_found(const char *what, int32_t rows, int32_t cols)
     assert_true(tu_canary_ok((unsigned char *)g_pts, sizeof g_pts)); /* pts untouched */
 }
 
-static double value_noise(synth_rng *rng, int32_t octaves, double *grid, int32_t gsz, int32_t x,
+static double value_noise(vvs_rng *rng, int32_t octaves, double *grid, int32_t gsz, int32_t x,
                           int32_t y, int fill)
 {
     /* fill: draw the lattices; otherwise evaluate at (x, y) */
@@ -416,7 +413,7 @@ static double value_noise(synth_rng *rng, int32_t octaves, double *grid, int32_t
         if (fill) {
             int32_t k;
             for (k = 0; k < gsz * gsz; k++)
-                g[k] = synth_uniform(rng);
+                g[k] = (double)vvs_rng_uniform(rng);
             continue;
         }
         ax = ax * ax * (3 - 2 * ax);
@@ -431,14 +428,14 @@ static double value_noise(synth_rng *rng, int32_t octaves, double *grid, int32_t
 static void test_no_false_positives(void **state)
 {
     static double grid[5 * 120 * 120];
-    synth_rng rng;
+    vvs_rng rng;
     int32_t seed, x, y, k;
     (void)state;
     for (seed = 0; seed < 3; seed++) {
-        synth_seed(&rng, (uint64_t)(seed + 1));
+        vvs_rng_seed(&rng, (uint64_t)(seed + 1));
         /* white noise */
         for (k = 0; k < W * H; k++)
-            g_img[k] = (uint8_t)(synth_uniform(&rng) * 256.0);
+            g_img[k] = (uint8_t)((double)vvs_rng_uniform(&rng) * 256.0);
         expect_not_found("uniform noise", 6, 9);
         /* gradients: linear, radial */
         for (y = 0; y < H; y++)
@@ -452,16 +449,16 @@ static void test_no_false_positives(void **state)
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++) {
                 double v = value_noise(&rng, 5, grid, 120, x, y, 0) / 2.0;
-                v = 128 + 400 * (v - 0.5) + 4 * synth_gauss(&rng);
+                v = 128 + 400 * (v - 0.5) + 4 * (double)vvs_rng_gauss(&rng);
                 g_img[y * W + x] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
             }
         expect_not_found("value noise", 6, 9);
         /* Mondrian: overlapping rectangles of random grey */
         memset(g_img, 128, sizeof g_img);
         for (k = 0; k < 150; k++) {
-            int32_t x0 = (int32_t)(synth_uniform(&rng) * W), y0 = (int32_t)(synth_uniform(&rng) * H);
-            int32_t w = 5 + (int32_t)(synth_uniform(&rng) * 80), h = 5 + (int32_t)(synth_uniform(&rng) * 80);
-            uint8_t g = (uint8_t)(synth_uniform(&rng) * 256.0);
+            int32_t x0 = (int32_t)((double)vvs_rng_uniform(&rng) * W), y0 = (int32_t)((double)vvs_rng_uniform(&rng) * H);
+            int32_t w = 5 + (int32_t)((double)vvs_rng_uniform(&rng) * 80), h = 5 + (int32_t)((double)vvs_rng_uniform(&rng) * 80);
+            uint8_t g = (uint8_t)((double)vvs_rng_uniform(&rng) * 256.0);
             for (y = y0; y < y0 + h && y < H; y++)
                 for (x = x0; x < x0 + w && x < W; x++)
                     g_img[y * W + x] = g;
@@ -470,9 +467,9 @@ static void test_no_false_positives(void **state)
         /* crossing lines (X junctions everywhere) */
         memset(g_img, 200, sizeof g_img);
         for (k = 0; k < 40; k++) {
-            double px0 = synth_uniform(&rng) * W, py0 = synth_uniform(&rng) * H;
-            double ang = synth_uniform(&rng) * 3.14159265, c = cos(ang), s = sin(ang);
-            double wid = 1 + synth_uniform(&rng) * 4;
+            double px0 = (double)vvs_rng_uniform(&rng) * W, py0 = (double)vvs_rng_uniform(&rng) * H;
+            double ang = (double)vvs_rng_uniform(&rng) * 3.14159265, c = cos(ang), s = sin(ang);
+            double wid = 1 + (double)vvs_rng_uniform(&rng) * 4;
             for (y = 0; y < H; y++)
                 for (x = 0; x < W; x++)
                     if (fabs((x - px0) * s - (y - py0) * c) < wid)
@@ -513,7 +510,7 @@ static void test_wrong_partial_occluded(void **state)
     }
     /* 9x6 board with one column of corners outside the frame */
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_look_at(&c, 0.45, 0.0, 0.0, 0.0, &P);
+    vvs_synth_look_at(&c, VVS_R(0.45), VVS_R(0.0), VVS_R(0.0), VVS_R(0.0), &P);
     P.t.x += VVS_R(0.15);
     memset(&o, 0, sizeof o);
     o.noise_sigma = VVS_R(2.0);
@@ -673,7 +670,7 @@ static void test_end_to_end_calibration(void **state)
         o.offset = VVS_R(30.0);
         o.gain = VVS_R(180.0);
         o.seed = (uint64_t)v;
-        synth_look_at(&c, 0.42 + 0.03 * (v % 4), 15.0 + 3.0 * v, 37.0 * v, 20.0 * v, &P);
+        vvs_synth_look_at(&c, (vvs_real)(0.42 + 0.03 * (v % 4)), (vvs_real)(15.0 + 3.0 * v), (vvs_real)(37.0 * v), (vvs_real)(20.0 * v), &P);
         /* move the board about the frame so that the views cover it */
         P.t.x += (vvs_real)(0.085 * ((v % 3) - 1));
         P.t.y += (vvs_real)(0.06 * (((v / 3) % 3) - 1));

@@ -144,7 +144,7 @@ static int render(const view *v)
     c.x = (vvs_real)(xmax / 2);
     c.y = (vvs_real)((v->rows - 1) * s / 2);
     c.z = VVS_R(0.0);
-    synth_look_at(&c, dist, v->tilt, v->az, v->roll, &P);
+    vvs_synth_look_at(&c, (vvs_real)dist, (vvs_real)(v->tilt), (vvs_real)(v->az), (vvs_real)(v->roll), &P);
     memset(&o, 0, sizeof o);
     o.noise_sigma = (vvs_real)v->noise;
     o.blur_sigma = (vvs_real)v->blur;
@@ -352,7 +352,7 @@ static void test_pixel_stride(void **state)
     vvs_point first[44];
     vvs_image im = plain();
     view v;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t x, y, stride = 2 * W + 64;
     (void)state;
     memset(&v, 0, sizeof v);
@@ -367,11 +367,11 @@ static void test_pixel_stride(void **state)
     assert_true(render(&v));
     assert_int_equal(detect(&im, v.type, 11, 4, NULL), VVS_OK);
     memcpy(first, g_pts, sizeof first);
-    synth_seed(&rng, 3);
+    vvs_rng_seed(&rng, 3);
     for (y = 0; y < H; y++)
         for (x = 0; x < stride; x++)
             g_yuyv[y * stride + x] =
-                (uint8_t)((x & 1) || x >= 2 * W ? synth_uniform(&rng) * 256.0 : g_img[y * W + x / 2]);
+                (uint8_t)((x & 1) || x >= 2 * W ? (double)vvs_rng_uniform(&rng) * 256.0 : g_img[y * W + x / 2]);
     im.data = g_yuyv;
     im.stride = stride;
     im.pixel_stride = 2;
@@ -398,14 +398,14 @@ static void expect_not_found(const char *what, vvs_target_type type, int32_t row
 
 static void test_no_false_positives(void **state)
 {
-    synth_rng rng;
+    vvs_rng rng;
     int32_t seed, x, y, k;
     view v;
     (void)state;
     for (seed = 0; seed < 3; seed++) {
-        synth_seed(&rng, (uint64_t)(seed + 11));
+        vvs_rng_seed(&rng, (uint64_t)(seed + 11));
         for (k = 0; k < W * H; k++)
-            g_img[k] = (uint8_t)(synth_uniform(&rng) * 256.0);
+            g_img[k] = (uint8_t)((double)vvs_rng_uniform(&rng) * 256.0);
         expect_not_found("uniform noise", VVS_TARGET_CIRCLES, 4, 5);
         expect_not_found("uniform noise", VVS_TARGET_ACIRCLES, 11, 4);
         for (y = 0; y < H; y++)
@@ -416,7 +416,7 @@ static void test_no_false_positives(void **state)
         /* random discs of random sizes, not on a lattice */
         memset(g_img, 210, sizeof g_img);
         for (k = 0; k < 120; k++) {
-            double cx = synth_uniform(&rng) * W, cy = synth_uniform(&rng) * H, r = 2 + synth_uniform(&rng) * 8;
+            double cx = (double)vvs_rng_uniform(&rng) * W, cy = (double)vvs_rng_uniform(&rng) * H, r = 2 + (double)vvs_rng_uniform(&rng) * 8;
             for (y = (int32_t)(cy - r - 1); y <= (int32_t)(cy + r + 1); y++)
                 for (x = (int32_t)(cx - r - 1); x <= (int32_t)(cx + r + 1); x++)
                     if (x >= 0 && x < W && y >= 0 && y < H && hypot(x - cx, y - cy) <= r)
@@ -453,7 +453,7 @@ static void test_no_false_positives(void **state)
         o.noise_sigma = VVS_R(2.0);
         o.blur_sigma = VVS_R(0.7);
         tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-        synth_look_at(&c, 0.5, 20.0, 0.0, 10.0, &P);
+        vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(20.0), VVS_R(0.0), VVS_R(10.0), &P);
         assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W), NULL, 0),
                          VVS_OK);
         expect_not_found("chessboard", VVS_TARGET_CIRCLES, 6, 9);

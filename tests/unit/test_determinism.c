@@ -283,7 +283,7 @@ static void run_all(const ctx *c, uint64_t out[NCOMP], vvs_err st[NCOMP])
 
 static int setup(void **state)
 {
-    synth_rng rng;
+    vvs_rng rng;
     vvs_vec3 rig[192], cr = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
     vvs_pose truth;
     vvs_real V[6] = {VVS_R(0.01), VVS_R(-0.01), VVS_R(0.02), VVS_R(0.03), VVS_R(-0.02), VVS_R(0.04)};
@@ -292,14 +292,14 @@ static int setup(void **state)
     (void)state;
     tu_camera(VVS_MODEL_BROWN, &g_cam_brown);
     tu_camera(VVS_MODEL_RADIAL, &g_cam_radial);
-    synth_seed(&rng, 99);
+    vvs_rng_seed(&rng, 99);
     if (tu_board_view(&g_cam_brown, 0.5, 25.0, 30.0, 10.0, 0.3, &rng, g_board, &truth) != 54)
         return -1;
     g_guess = truth;
     vvs_pose_move_camera(&g_guess, V);
-    g_nrig = synth_rig(0.015, rig, 192);
-    synth_look_at(&cr, 0.5, 35.0, 225.0, 5.0, &truth);
-    if (synth_observe(&g_cam_radial, &truth, rig, g_nrig, 0.2, &rng, g_rig) != VVS_OK)
+    g_nrig = vvs_synth_rig(VVS_R(0.015), rig, 192);
+    vvs_synth_look_at(&cr, VVS_R(0.5), VVS_R(35.0), VVS_R(225.0), VVS_R(5.0), &truth);
+    if (vvs_synth_observe(&g_cam_radial, &truth, rig, g_nrig, VVS_R(0.2), &rng, g_rig) != VVS_OK)
         return -1;
     g_rig_guess = truth;
     vvs_pose_move_camera(&g_rig_guess, V);
@@ -318,7 +318,7 @@ static int setup(void **state)
     c.x = VVS_R(0.075);
     c.y = VVS_R(0.045);
     c.z = VVS_R(0.0);
-    synth_look_at(&c, 0.45, 25.0, 40.0, 15.0, &g_board_pose);
+    vvs_synth_look_at(&c, VVS_R(0.45), VVS_R(25.0), VVS_R(40.0), VVS_R(15.0), &g_board_pose);
     return 0;
 }
 

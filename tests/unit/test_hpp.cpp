@@ -24,7 +24,7 @@
 #endif
 
 #include "vvs.hpp"
-#include "synth.h"
+#include "vvs/synth.h"
 
 extern "C" {
 #include <cmocka.h> /* after the C++ headers: cmocka defines fail() */
@@ -52,17 +52,17 @@ struct Data {
 
 Data board_view(const vvs_camera &cam, double dist, double tilt, double az, double roll, uint64_t seed) {
     vvs_vec3 b[64];
-    const int32_t n = synth_board(6, 8, 0.03, b, 64);
+    const int32_t n = vvs_synth_board(6, 8, 0.03, b, 64);
     vvs_vec3 centre;
     centre.x = (vvs_real)0.105;
     centre.y = (vvs_real)0.075;
     centre.z = (vvs_real)0.0;
     Data d;
-    synth_look_at(&centre, dist, tilt, az, roll, &d.truth);
-    synth_rng rng;
-    synth_seed(&rng, seed);
+    vvs_synth_look_at(&centre, dist, tilt, az, roll, &d.truth);
+    vvs_rng rng;
+    vvs_rng_seed(&rng, seed);
     d.pts.resize((size_t)n);
-    assert_int_equal(synth_observe(&cam, &d.truth, b, n, NOISE_PX, &rng, d.pts.data()), VVS_OK);
+    assert_int_equal(vvs_synth_observe(&cam, &d.truth, b, n, NOISE_PX, &rng, d.pts.data()), VVS_OK);
     for (const vvs_point &p : d.pts) {
         d.obj.push_back(vvs::toEigen(p.obj));
         d.img.push_back(vvs::toEigen(p.img));
@@ -224,15 +224,15 @@ void test_calibrate_single(void **state) {
     const vvs_camera cam = vvs::makeCamera(VVS_MODEL_RADIAL, 557.38, 556.93, 379.1, 248.84, 730, 512,
                                            Eigen::VectorXd::Constant(1, -4.96e-7));
     vvs_vec3 rig[192];
-    const int32_t n = synth_rig(0.03, rig, 192);
+    const int32_t n = vvs_synth_rig(0.03, rig, 192);
     vvs_vec3 centre;
     centre.x = centre.y = centre.z = (vvs_real)0.12;
     vvs_pose truth;
-    synth_look_at(&centre, 0.6, 125.26, 45.0, 10.0, &truth);
+    vvs_synth_look_at(&centre, 0.6, 125.26, 45.0, 10.0, &truth);
     std::vector<vvs_point> pts((size_t)n);
-    synth_rng rng;
-    synth_seed(&rng, 13);
-    assert_int_equal(synth_observe(&cam, &truth, rig, n, NOISE_PX, &rng, pts.data()), VVS_OK);
+    vvs_rng rng;
+    vvs_rng_seed(&rng, 13);
+    assert_int_equal(vvs_synth_observe(&cam, &truth, rig, n, NOISE_PX, &rng, pts.data()), VVS_OK);
     vvs::Points3 obj;
     vvs::Points2 img;
     for (const vvs_point &q : pts) {

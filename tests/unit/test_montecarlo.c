@@ -28,7 +28,7 @@
 #include <cmocka.h>
 
 #include "vvs.h"
-#include "synth.h"
+#include "vvs/synth.h"
 
 #define MC_DRAWS 300          /* noise draws per problem */
 #define SIGMA_RATIO_TOL 0.20  /* |empirical / reported - 1| */
@@ -101,12 +101,12 @@ static int32_t view_points(const vvs_camera *cam, const vvs_pose *P, const vvs_v
     return m;
 }
 
-static void add_noise(vvs_point *pts, const double (*exact)[2], int32_t n, synth_rng *rng)
+static void add_noise(vvs_point *pts, const double (*exact)[2], int32_t n, vvs_rng *rng)
 {
     int32_t i;
     for (i = 0; i < n; i++) {
-        pts[i].img.x = (vvs_real)(exact[i][0] + NOISE_PX * synth_gauss(rng));
-        pts[i].img.y = (vvs_real)(exact[i][1] + NOISE_PX * synth_gauss(rng));
+        pts[i].img.x = (vvs_real)(exact[i][0] + NOISE_PX * (double)vvs_rng_gauss(rng));
+        pts[i].img.y = (vvs_real)(exact[i][1] + NOISE_PX * (double)vvs_rng_gauss(rng));
     }
 }
 
@@ -180,7 +180,7 @@ static void test_mc_pose(void **state)
     double exact[MC_MAXPTS][2];
     vvs_pose truth;
     vvs_vec3 centre;
-    synth_rng rng;
+    vvs_rng rng;
     acc a[NPOSE];
     int32_t n, nb, d, k, bad = 0, fails = 0;
     double worst = 0, tv[6];
@@ -193,15 +193,15 @@ static void test_mc_pose(void **state)
     cam.p[VVS_P_K1] = VVS_R(-0.2);
     cam.p[VVS_P_K2] = VVS_R(0.05);
     cam.p[VVS_P_P1] = VVS_R(0.001);
-    nb = synth_board(8, 10, 0.025, obj, MC_MAXPTS);
+    nb = vvs_synth_board(8, 10, VVS_R(0.025), obj, MC_MAXPTS);
     centre.x = VVS_R(0.1125);
     centre.y = VVS_R(0.0875);
     centre.z = VVS_R(0.0);
-    synth_look_at(&centre, 0.45, 25.0, 40.0, 20.0, &truth);
+    vvs_synth_look_at(&centre, VVS_R(0.45), VVS_R(25.0), VVS_R(40.0), VVS_R(20.0), &truth);
     n = view_points(&cam, &truth, obj, nb, pts, exact);
     assert_true(n >= 60);
     pose_vec(&truth, NULL, tv);
-    synth_seed(&rng, 0x5EED0001u);
+    vvs_rng_seed(&rng, 0x5EED0001u);
     for (d = 0; d < MC_DRAWS; d++) {
         vvs_pose est = truth;
         vvs_report rep;
@@ -233,7 +233,7 @@ static void test_mc_calib_single(void **state)
     double exact[MC_MAXPTS][2];
     vvs_pose truth;
     vvs_vec3 centre;
-    synth_rng rng;
+    vvs_rng rng;
     acc a[NPOSE + VVS_CAM_MAX_PARAMS];
     int32_t n, nr, d, k, np, bad = 0, fails = 0;
     double worst = 0, tv[6];
@@ -245,14 +245,14 @@ static void test_mc_calib_single(void **state)
     cam.height = 512;
     cam.p[VVS_P_KD] = VVS_R(-4.96e-7);
     np = vvs_model_nparams(cam.model);
-    nr = synth_rig(0.03, obj, MC_MAXPTS);
+    nr = vvs_synth_rig(VVS_R(0.03), obj, MC_MAXPTS);
     centre.x = centre.y = centre.z = VVS_R(0.12);
     /* look into the corner along its diagonal (camera on the +X+Y+Z side) */
-    synth_look_at(&centre, 0.6, 125.26, 45.0, 10.0, &truth);
+    vvs_synth_look_at(&centre, VVS_R(0.6), VVS_R(125.26), VVS_R(45.0), VVS_R(10.0), &truth);
     n = view_points(&cam, &truth, obj, nr, pts, exact);
     assert_true(n >= 150);
     pose_vec(&truth, NULL, tv);
-    synth_seed(&rng, 0x5EED0002u);
+    vvs_rng_seed(&rng, 0x5EED0002u);
     for (d = 0; d < MC_DRAWS; d++) {
         vvs_pose est = truth;
         vvs_camera c = cam;
@@ -292,7 +292,7 @@ static void test_mc_calib_multi(void **state)
     vvs_vec3 obj[MC_MAXPTS], centre;
     vvs_pose truth[MC_NV];
     vvs_view views[MC_NV];
-    synth_rng rng;
+    vvs_rng rng;
     static acc a[MC_NV * NPOSE + VVS_CAM_MAX_PARAMS];
     const uint32_t fix = 1u << VVS_P_K3;
     int32_t nb, d, k, v, np, bad = 0, fails = 0;
@@ -309,17 +309,17 @@ static void test_mc_calib_multi(void **state)
     cam.p[VVS_P_P1] = VVS_R(0.001);
     cam.p[VVS_P_P2] = VVS_R(-0.0005);
     np = vvs_model_nparams(cam.model);
-    nb = synth_board(8, 10, 0.025, obj, MC_MAXPTS);
+    nb = vvs_synth_board(8, 10, VVS_R(0.025), obj, MC_MAXPTS);
     centre.x = VVS_R(0.1125);
     centre.y = VVS_R(0.0875);
     centre.z = VVS_R(0.0);
     for (v = 0; v < MC_NV; v++) {
-        synth_look_at(&centre, 0.4 + 0.03 * v, 35.0, 72.0 * v + 10.0, 15.0 * v - 30.0, &truth[v]);
+        vvs_synth_look_at(&centre, (vvs_real)(0.4 + 0.03 * v), VVS_R(35.0), (vvs_real)(72.0 * v + 10.0), (vvs_real)(15.0 * v - 30.0), &truth[v]);
         views[v].pts = pts[v];
         views[v].n = view_points(&cam, &truth[v], obj, nb, pts[v], exact[v]);
         assert_true(views[v].n >= 50);
     }
-    synth_seed(&rng, 0x5EED0003u);
+    vvs_rng_seed(&rng, 0x5EED0003u);
     for (d = 0; d < MC_DRAWS; d++) {
         vvs_pose est[MC_NV];
         vvs_camera c = cam;

@@ -193,17 +193,13 @@ static void camera_of(const double pxpyu0v0kd[NP], vvs_camera *cam)
         cam->p[i] = (vvs_real)pxpyu0v0kd[i];
 }
 
-static void gauss2(uint64_t *s, double *g0, double *g1)
+/* Both Gaussians of a Box-Muller pair, from uniforms in (0, 1) */
+static void gauss2(vvs_rng *s, double *g0, double *g1)
 {
     double u[2], r;
     int k;
-    for (k = 0; k < 2; k++) { /* splitmix64 */
-        uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        u[k] = ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-    }
+    for (k = 0; k < 2; k++)
+        u[k] = ((double)(vvs_rng_next(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
     r = sqrt(-2 * log(u[0]));
     *g0 = r * cos(2 * 3.14159265358979323846 * u[1]);
     *g1 = r * sin(2 * 3.14159265358979323846 * u[1]);
@@ -213,10 +209,11 @@ static int setup(void **state)
 {
     static const double cam_true[NP] = {557.38, 556.93, 379.10, 248.84, -4.96e-7};
     vvs_vec3 obj[RIG_POINTS];
-    uint64_t seed = NOISE_SEED;
+    vvs_rng rng;
     int32_t i;
     vvs_err e;
     (void)state;
+    vvs_rng_seed(&rng, NOISE_SEED);
     camera_of(cam_true, &g_ex.truth);
     g_ex.true_pose = make_pose(TRUE_T, TRUE_R);
     make_rig(obj);
@@ -227,7 +224,7 @@ static int setup(void **state)
             continue;
         if (uv[0] < 0 || uv[1] < 0 || uv[0] > 729 || uv[1] > 511)
             continue;
-        gauss2(&seed, &g0, &g1);
+        gauss2(&rng, &g0, &g1);
         g_ex.pts[g_ex.n].obj = obj[i];
         g_ex.pts[g_ex.n].img.x = (vvs_real)(uv[0] + NOISE_PX * g0);
         g_ex.pts[g_ex.n].img.y = (vvs_real)(uv[1] + NOISE_PX * g1);

@@ -51,11 +51,11 @@ static void test_truth_all_models(void **state)
         vvs_point pts[54];
         vvs_pose truth, p;
         vvs_report rep;
-        synth_rng rng;
+        vvs_rng rng;
         int32_t n;
         int k;
         tu_camera(models[m], &cam);
-        synth_seed(&rng, 7);
+        vvs_rng_seed(&rng, 7);
         for (k = 0; k < 6; k++) {
             n = tu_board_view(&cam, 0.45 + 0.05 * k, 10.0 * k, 60.0 * k, 25.0 * k, 0.0, &rng, pts, &truth);
             assert_int_equal(n, 54);
@@ -82,11 +82,11 @@ static void test_estimate_no_guess(void **state)
         vvs_pose truth, p;
         vvs_report rep;
         vvs_real amb;
-        synth_rng rng;
+        vvs_rng rng;
         vvs_vec3 c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
         int32_t n, k;
         tu_camera(models[m], &cam);
-        synth_seed(&rng, 11);
+        vvs_rng_seed(&rng, 11);
         /* planar board, tilts 0-60 deg, with a little noise */
         for (k = 0; k < 7; k++) {
             n = tu_board_view(&cam, 0.5, 10.0 * k, 47.0 * k, 33.0 * k, 0.1, &rng, pts, &truth);
@@ -95,12 +95,12 @@ static void test_estimate_no_guess(void **state)
             assert_true(amb >= VVS_R(0.0) && amb <= VVS_R(1.0));
         }
         /* the 3-D rig: DLT initialisation */
-        n = synth_rig(0.015, rig, 192);
+        n = vvs_synth_rig(VVS_R(0.015), rig, 192);
         assert_int_equal(n, 192);
         for (k = 0; k < 4; k++) {
             vvs_pose look;
-            synth_look_at(&c, 0.6, 20.0 + 5.0 * k, 225.0 + 10.0 * k, 10.0 * k, &look);
-            assert_int_equal(synth_observe(&cam, &look, rig, n, 0.1, &rng, rp), VVS_OK);
+            vvs_synth_look_at(&c, VVS_R(0.6), (vvs_real)(20.0 + 5.0 * k), (vvs_real)(225.0 + 10.0 * k), (vvs_real)(10.0 * k), &look);
+            assert_int_equal(vvs_synth_observe(&cam, &look, rig, n, VVS_R(0.1), &rng, rp), VVS_OK);
             assert_int_equal(vvs_pose_estimate(&cam, rp, n, NULL, &p, &rep, &amb), VVS_OK);
             expect_pose(&p, &look, 2e-3, 2e-3);
             assert_true(amb == VVS_R(0.0));
@@ -119,20 +119,20 @@ static void test_estimate_few_points_3d(void **state)
     vvs_pose truth, p;
     vvs_report rep;
     vvs_real amb;
-    synth_rng rng;
+    vvs_rng rng;
     vvs_vec3 c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
     int32_t n, k, i, m, ok = 0, total = 0;
     (void)state;
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_seed(&rng, 3);
-    n = synth_rig(0.015, rig, 192);
+    vvs_rng_seed(&rng, 3);
+    n = vvs_synth_rig(VVS_R(0.015), rig, 192);
     for (k = 0; k < 40; k++) {
-        synth_look_at(&c, 0.6, 20.0 + 0.6 * k, 200.0 + 3.0 * k, 7.0 * k, &truth);
+        vvs_synth_look_at(&c, VVS_R(0.6), (vvs_real)(20.0 + 0.6 * k), (vvs_real)(200.0 + 3.0 * k), (vvs_real)(7.0 * k), &truth);
         for (i = 0; i < 5; i++)
             sub[i] = rig[(37 * i + 11 * k) % n];
         for (m = 4; m <= 5; m++) {
             vvs_real ang, dist;
-            assert_int_equal(synth_observe(&cam, &truth, sub, m, 0.5, &rng, pts), VVS_OK);
+            assert_int_equal(vvs_synth_observe(&cam, &truth, sub, m, VVS_R(0.5), &rng, pts), VVS_OK);
             assert_int_equal(vvs_pose_estimate(&cam, pts, m, NULL, &p, &rep, &amb), VVS_OK);
             vvs_pose_distance(&p, &truth, &ang, &dist);
             total++;
@@ -154,13 +154,13 @@ static void test_gain_law(void **state)
     vvs_pose truth, p;
     vvs_report rep;
     vvs_solve_opts o;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t n, it_prev = 1000;
     const double gains[] = {0.25, 0.5, 1.0};
     size_t g;
     (void)state;
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_seed(&rng, 3);
+    vvs_rng_seed(&rng, 3);
     n = tu_board_view(&cam, 0.5, 30.0, 10.0, 0.0, 0.0, &rng, pts, &truth);
     for (g = 0; g < 3; g++) {
         memset(&o, 0, sizeof o);
@@ -185,15 +185,15 @@ static void test_calib_single_rig(void **state)
     vvs_point pts[192];
     vvs_pose truth, p;
     vvs_report rep;
-    synth_rng rng;
+    vvs_rng rng;
     vvs_vec3 c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
     int32_t n, i;
     (void)state;
     tu_camera(VVS_MODEL_RADIAL, &cam);
-    synth_seed(&rng, 5);
-    n = synth_rig(0.015, rig, 192);
-    synth_look_at(&c, 0.5, 35.0, 225.0, 5.0, &truth);
-    assert_int_equal(synth_observe(&cam, &truth, rig, n, 0.0, &rng, pts), VVS_OK);
+    vvs_rng_seed(&rng, 5);
+    n = vvs_synth_rig(VVS_R(0.015), rig, 192);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(35.0), VVS_R(225.0), VVS_R(5.0), &truth);
+    assert_int_equal(vvs_synth_observe(&cam, &truth, rig, n, VVS_R(0.0), &rng, pts), VVS_OK);
     est = cam;
     est.p[VVS_P_PX] = VVS_R(640.0);
     est.p[VVS_P_PY] = VVS_R(640.0);
@@ -217,16 +217,16 @@ static void test_fix_and_tie(void **state)
     vvs_pose truth, p;
     vvs_report rep;
     vvs_solve_opts o;
-    synth_rng rng;
+    vvs_rng rng;
     vvs_vec3 c = {VVS_R(0.06), VVS_R(0.06), VVS_R(0.06)};
     int32_t n;
     (void)state;
     tu_camera(VVS_MODEL_RADIAL, &cam);
     cam.p[VVS_P_PY] = cam.p[VVS_P_PX];
-    synth_seed(&rng, 5);
-    n = synth_rig(0.015, rig, 192);
-    synth_look_at(&c, 0.5, 35.0, 225.0, 5.0, &truth);
-    assert_int_equal(synth_observe(&cam, &truth, rig, n, 0.05, &rng, pts), VVS_OK);
+    vvs_rng_seed(&rng, 5);
+    n = vvs_synth_rig(VVS_R(0.015), rig, 192);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(35.0), VVS_R(225.0), VVS_R(5.0), &truth);
+    assert_int_equal(vvs_synth_observe(&cam, &truth, rig, n, VVS_R(0.05), &rng, pts), VVS_OK);
     est = cam;
     est.p[VVS_P_PX] = est.p[VVS_P_PY] = VVS_R(650.0);
     est.p[VVS_P_U0] = VVS_R(300.0);
@@ -255,11 +255,11 @@ static void test_errors_leave_outputs(void **state)
     vvs_pose truth, p, before;
     vvs_report rep;
     vvs_solve_opts o;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t n, i;
     (void)state;
     tu_camera(VVS_MODEL_BROWN, &cam);
-    synth_seed(&rng, 9);
+    vvs_rng_seed(&rng, 9);
     n = tu_board_view(&cam, 0.5, 20.0, 0.0, 0.0, 0.2, &rng, pts, &truth);
     p = truth;
     perturb(&p, 1.0);
@@ -350,12 +350,12 @@ static void test_edge_on_view(void **state)
     vvs_point pts[54];
     vvs_pose truth, p;
     vvs_report rep;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t n, i;
     vvs_err e;
     (void)state;
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_seed(&rng, 4);
+    vvs_rng_seed(&rng, 4);
     n = tu_board_view(&cam, 0.5, 30.0, 0.0, 0.0, 0.0, &rng, pts, &truth);
     for (i = 0; i < n; i++) /* all observations on the line v = 2 u + 5 */
         pts[i].img.y = VVS_R(2.0) * pts[i].img.x + VVS_R(5.0);
@@ -374,13 +374,13 @@ static void test_report_and_determinism(void **state)
     vvs_pose truth, p1, p2;
     vvs_report r1, r2;
     vvs_err_stats st;
-    synth_rng rng;
+    vvs_rng rng;
     int32_t n;
     unsigned char guard[64 + sizeof(vvs_report) + 64];
     vvs_report *rg = (vvs_report *)(void *)(guard + 64);
     (void)state;
     tu_camera(VVS_MODEL_RADIAL, &cam);
-    synth_seed(&rng, 21);
+    vvs_rng_seed(&rng, 21);
     n = tu_board_view(&cam, 0.6, 25.0, 30.0, 10.0, 0.3, &rng, pts, &truth);
     p1 = truth;
     perturb(&p1, 1.0);

@@ -100,22 +100,22 @@ static void set_distortion(vvs_camera *cam)
     }
 }
 
-static double unif(synth_rng *r, double lo, double hi) { return lo + (hi - lo) * synth_uniform(r); }
+static double unif(vvs_rng *r, double lo, double hi) { return lo + (hi - lo) * (double)vvs_rng_uniform(r); }
 
 static void make_problem(vvs_model model, int cloud, uint64_t seed, problem *pb)
 {
-    synth_rng rng;
+    vvs_rng rng;
     vvs_vec3 obj[NPTS], c;
     vvs_real V[6];
     double dist, tilt, az, roll;
     int32_t i, n;
     memset(pb, 0, sizeof *pb);
-    synth_seed(&rng, seed);
+    vvs_rng_seed(&rng, seed);
     tu_camera(model, &pb->cam);
     set_distortion(&pb->cam);
     pb->cloud = cloud;
     if (!cloud) {
-        n = synth_board(5, 6, 0.03, obj, NPTS); /* 0.15 m x 0.12 m */
+        n = vvs_synth_board(5, 6, VVS_R(0.03), obj, NPTS); /* 0.15 m x 0.12 m */
         c.x = VVS_R(0.075);
         c.y = VVS_R(0.06);
         c.z = VVS_R(0.0);
@@ -134,8 +134,8 @@ static void make_problem(vvs_model model, int cloud, uint64_t seed, problem *pb)
     tilt = unif(&rng, 5.0, 45.0);
     az = unif(&rng, 0.0, 360.0);
     roll = unif(&rng, -180.0, 180.0);
-    synth_look_at(&c, dist, tilt, az, roll, &pb->truth);
-    assert_int_equal(synth_observe(&pb->cam, &pb->truth, obj, n, NOISE_PX, &rng, pb->pts), VVS_OK);
+    vvs_synth_look_at(&c, (vvs_real)dist, (vvs_real)tilt, (vvs_real)az, (vvs_real)roll, &pb->truth);
+    assert_int_equal(vvs_synth_observe(&pb->cam, &pb->truth, obj, n, (vvs_real)NOISE_PX, &rng, pb->pts), VVS_OK);
     pb->n = n;
     for (i = 0; i < 3; i++)
         V[i] = (vvs_real)unif(&rng, -0.015, 0.015);

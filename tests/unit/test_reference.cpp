@@ -111,23 +111,13 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-/* ---- deterministic random numbers (splitmix64) --------------------------- */
+/* ---- deterministic random numbers (the library's vvs_rng) --------------- */
 struct Rng {
-    uint64_t s;
-    explicit Rng(uint64_t seed) : s(seed) {}
-    uint64_t next() {
-        uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return (double)(next() >> 11) * (1.0 / 9007199254740992.0); }
+    vvs_rng r;
+    explicit Rng(uint64_t seed) { vvs_rng_seed(&r, seed); }
+    double uniform() { return (double)vvs_rng_uniform(&r); }
     double uniform(double a, double b) { return a + (b - a) * uniform(); }
-    double gauss() {
-        double u1 = uniform(), u2 = uniform();
-        if (u1 < 1e-300) u1 = 1e-300;
-        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-    }
+    double gauss() { return (double)vvs_rng_gauss(&r); }
 };
 
 /* ---- the reference camera models (from camera.h's theory comment) ------- */

@@ -114,7 +114,7 @@ static void test_truth_all_models(void **state)
                 c.x = VVS_R(0.1);
                 c.y = VVS_R(0.06);
                 c.z = VVS_R(0.0);
-                synth_look_at(&c, 0.45 + 0.05 * v, 15.0 * v, 40.0 * v, 25.0 * v + 5.0, &P);
+                vvs_synth_look_at(&c, (vvs_real)(0.45 + 0.05 * v), (vvs_real)(15.0 * v), (vvs_real)(40.0 * v), (vvs_real)(25.0 * v + 5.0), &P);
                 assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work,
                                                    VVS_RENDER_WORK_LEN(W), g_truth, VVS_MAX_POINTS),
                                  VVS_OK);
@@ -324,7 +324,7 @@ static void test_occluder_and_back(void **state)
     o.occluder[3] = 55;
     o.occluder_grey = VVS_R(7.0);
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_look_at(&c, 0.5, 0.0, 0.0, 0.0, &P);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(0.0), VVS_R(0.0), VVS_R(0.0), &P);
     assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W), NULL, 0),
                      VVS_OK);
     for (y = 0; y < H; y++)
@@ -371,7 +371,7 @@ static void test_canaries(void **state)
         o.blur_sigma = (vvs_real)blurs[k];
         o.noise_sigma = VVS_R(2.0);
         tu_camera(VVS_MODEL_BROWN, &cam);
-        synth_look_at(&c, 0.4, 30.0, 10.0, 20.0, &P);
+        vvs_synth_look_at(&c, VVS_R(0.4), VVS_R(30.0), VVS_R(10.0), VVS_R(20.0), &P);
         tu_canary_fill(g_img, sizeof g_img);
         tu_canary_fill((unsigned char *)(g_work + VVS_RENDER_WORK_LEN(W)), PAD * sizeof(vvs_real));
         tu_canary_fill((unsigned char *)&g_truth[54], 4 * sizeof(vvs_point));
@@ -398,7 +398,7 @@ static void test_errors(void **state)
     (void)state;
     memset(&o, 0, sizeof o);
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    synth_look_at(&c, 0.5, 10.0, 0.0, 0.0, &P);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(10.0), VVS_R(0.0), VVS_R(0.0), &P);
     tu_canary_fill(g_img, sizeof g_img);
     assert_int_equal(vvs_render_target(NULL, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
     assert_int_equal(vvs_render_target(&t, NULL, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);

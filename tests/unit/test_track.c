@@ -18,8 +18,8 @@
 #include <string.h>
 #include <cmocka.h>
 #include "testutil.h"
-#include "motion.h"
-#include "track.h"
+#include "vvs/synth.h"
+#include "vvs/track.h"
 
 #define W 640
 #define H 480
@@ -31,7 +31,7 @@
 static uint8_t g_img[W * H];
 static int g_emulated;
 static vvs_real g_rwork[VVS_RENDER_WORK_LEN(W)];
-static vvs_real g_twork[TRACK_WORK_LEN(W, 8, 9)];
+static vvs_real g_twork[VVS_TRACK_WORK_LEN(W, 8, 9)];
 static vvs_point g_pts[72], g_tmp[72], g_truth[72];
 static vvs_vec2 g_pred[72];
 
@@ -83,9 +83,9 @@ static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_po
                      VVS_OK);
 }
 
-static void init(tracker *tr, const vvs_target *t, const vvs_camera *cam, const track_opts *o)
+static void init(vvs_tracker *tr, const vvs_target *t, const vvs_camera *cam, const vvs_track_opts *o)
 {
-    assert_int_equal(tracker_init(tr, t, cam, o, g_twork, TRACK_WORK_LEN(W, t->rows, t->cols),
+    assert_int_equal(vvs_tracker_init(tr, t, cam, o, g_twork, VVS_TRACK_WORK_LEN(W, t->rows, t->cols),
                                   g_pts, g_tmp, g_pred, 72),
                      VVS_OK);
 }
@@ -94,8 +94,8 @@ static void test_sequence(void **state)
 {
     vvs_target t = board(6, 9);
     vvs_camera cam;
-    motion_scene sc;
-    tracker tr;
+    vvs_motion_scene sc;
+    vvs_tracker tr;
     vvs_image im = view();
     double rot_max = 0.0, tr_max = 0.0;
     uint32_t k, frames = g_emulated ? 8 : TRK_FRAMES;
@@ -112,17 +112,17 @@ static void test_sequence(void **state)
     init(&tr, &t, &cam, NULL);
     for (k = 0; k < frames; k++) {
         vvs_image_mut out;
-        track_result r;
+        vvs_track_result r;
         vvs_pose P;
         vvs_real a, d;
         out.data = g_img;
         out.width = W;
         out.height = H;
         out.stride = W;
-        assert_int_equal(motion_render(&sc, k, 0, &out), VVS_OK);
-        motion_pose(&sc.motion, &t, &cam, k, &P);
-        assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-        assert_int_equal(r.state, k == 0 ? TRACK_DETECTED : TRACK_TRACKED);
+        assert_int_equal(vvs_motion_render(&sc, k, 0, &out), VVS_OK);
+        vvs_motion_pose(&sc.motion, &t, &cam, k, &P);
+        assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+        assert_int_equal(r.state, k == 0 ? VVS_TRACK_DETECTED : VVS_TRACK_TRACKED);
         if (k > 0) {
             assert_true(r.windowed);
             assert_true(r.iterations <= 10);
@@ -147,46 +147,46 @@ static void test_lost_and_found(void **state)
     vvs_camera cam;
     vvs_vec3 c = {VVS_R(0.1), VVS_R(0.0625), VVS_R(0.0)};
     vvs_pose P, Q;
-    tracker tr;
-    track_result r;
+    vvs_tracker tr;
+    vvs_track_result r;
     vvs_image im = view();
-    track_opts o;
+    vvs_track_opts o;
     (void)state;
     perspective(&cam);
     memset(&o, 0, sizeof o);
     o.max_iter = 1;
     init(&tr, &t, &cam, &o);
-    synth_look_at(&c, 0.5, 20.0, 30.0, 0.0, &P);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(20.0), VVS_R(30.0), VVS_R(0.0), &P);
     render_pose(&t, &cam, &P, 1);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-    assert_int_equal(r.state, TRACK_DETECTED);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, VVS_TRACK_DETECTED);
     /* a small move: tracked, within the budget of one iteration */
-    synth_look_at(&c, 0.5, 21.0, 31.0, 0.5, &Q);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(21.0), VVS_R(31.0), VVS_R(0.5), &Q);
     render_pose(&t, &cam, &Q, 2);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-    assert_int_equal(r.state, TRACK_TRACKED);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, VVS_TRACK_TRACKED);
     assert_int_equal(r.iterations, 1);
     /* no board: lost */
     memset(g_img, 128, sizeof g_img);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_NOT_FOUND);
-    assert_int_equal(r.state, TRACK_LOST);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_NOT_FOUND);
+    assert_int_equal(r.state, VVS_TRACK_LOST);
     assert_null(r.pts);
     /* back, far from where it was: found again from scratch */
-    synth_look_at(&c, 0.6, 35.0, 200.0, 40.0, &Q);
+    vvs_synth_look_at(&c, VVS_R(0.6), VVS_R(35.0), VVS_R(200.0), VVS_R(40.0), &Q);
     render_pose(&t, &cam, &Q, 3);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-    assert_int_equal(r.state, TRACK_DETECTED);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, VVS_TRACK_DETECTED);
     assert_false(r.windowed);
     /* a jump far outside the window: the whole frame is searched */
-    synth_look_at(&c, 0.5, 20.0, 30.0, 0.0, &P);
+    vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(20.0), VVS_R(30.0), VVS_R(0.0), &P);
     render_pose(&t, &cam, &P, 4);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-    assert_int_not_equal(r.state, TRACK_LOST);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_not_equal(r.state, VVS_TRACK_LOST);
     assert_false(r.windowed);
     /* reset: the next frame is a detection */
-    tracker_reset(&tr);
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
-    assert_int_equal(r.state, TRACK_DETECTED);
+    vvs_tracker_reset(&tr);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+    assert_int_equal(r.state, VVS_TRACK_DETECTED);
 }
 
 /* A target turned in its plane through 180 deg: the detector's own rule
@@ -197,7 +197,7 @@ static void turn(const vvs_target *tp)
     vvs_target t = *tp;
     vvs_camera cam;
     vvs_vec3 c, last;
-    tracker tr;
+    vvs_tracker tr;
     vvs_image im = view();
     int reordered = 0, roll;
     perspective(&cam);
@@ -208,12 +208,12 @@ static void turn(const vvs_target *tp)
     init(&tr, &t, &cam, NULL);
     for (roll = 0; roll <= 180; roll += g_emulated ? 12 : 8) {
         vvs_pose P;
-        track_result r;
+        vvs_track_result r;
         int32_t k;
         double worst = 0.0;
-        synth_look_at(&c, 0.5, 15.0, 60.0, (double)roll, &P);
+        vvs_synth_look_at(&c, VVS_R(0.5), VVS_R(15.0), VVS_R(60.0), (vvs_real)roll, &P);
         render_pose(&t, &cam, &P, (uint64_t)roll);
-        assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
+        assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_OK);
         assert_true(r.info.symmetric);
         reordered |= r.reordered;
         for (k = 0; k < t.rows * t.cols; k++) {
@@ -242,29 +242,29 @@ static void test_bad_input(void **state)
 {
     vvs_target t = board(6, 9), bad = board(1, 9);
     vvs_camera cam;
-    tracker tr;
-    track_result r;
+    vvs_tracker tr;
+    vvs_track_result r;
     vvs_image im = view();
     (void)state;
     perspective(&cam);
-    assert_int_equal(tracker_init(&tr, &bad, &cam, NULL, g_twork, TRACK_WORK_LEN(W, 6, 9), g_pts,
+    assert_int_equal(vvs_tracker_init(&tr, &bad, &cam, NULL, g_twork, VVS_TRACK_WORK_LEN(W, 6, 9), g_pts,
                                   g_tmp, g_pred, 72),
                      VVS_ERR_INVALID);
-    assert_int_equal(tracker_init(&tr, &t, &cam, NULL, g_twork, TRACK_WORK_LEN(W, 6, 9), g_pts,
+    assert_int_equal(vvs_tracker_init(&tr, &t, &cam, NULL, g_twork, VVS_TRACK_WORK_LEN(W, 6, 9), g_pts,
                                   g_tmp, g_pred, 53),
                      VVS_ERR_CAPACITY);
-    assert_int_equal(tracker_init(NULL, &t, &cam, NULL, g_twork, 1, g_pts, g_tmp, g_pred, 72),
+    assert_int_equal(vvs_tracker_init(NULL, &t, &cam, NULL, g_twork, 1, g_pts, g_tmp, g_pred, 72),
                      VVS_ERR_INVALID);
     init(&tr, &t, &cam, NULL);
-    assert_int_equal(tracker_step(&tr, NULL, 0, &r), VVS_ERR_INVALID);
-    assert_int_equal(r.state, TRACK_LOST);
+    assert_int_equal(vvs_tracker_step(&tr, NULL, 0, &r), VVS_ERR_INVALID);
+    assert_int_equal(r.state, VVS_TRACK_LOST);
     im.stride = W - 1; /* a broken view */
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_INVALID);
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, &r), VVS_ERR_INVALID);
     im = view();
-    assert_int_equal(tracker_step(&tr, &im, 100, &r), VVS_ERR_INVALID); /* buffer too short */
-    assert_int_equal(tracker_step(&tr, &im, sizeof g_img, NULL), VVS_ERR_INVALID);
-    assert_string_equal(track_state_name(TRACK_TRACKED), "tracked");
-    assert_string_equal(track_state_name((track_state)7), "lost");
+    assert_int_equal(vvs_tracker_step(&tr, &im, 100, &r), VVS_ERR_INVALID); /* buffer too short */
+    assert_int_equal(vvs_tracker_step(&tr, &im, sizeof g_img, NULL), VVS_ERR_INVALID);
+    assert_string_equal(vvs_track_state_name(VVS_TRACK_TRACKED), "tracked");
+    assert_string_equal(vvs_track_state_name((vvs_track_state)7), "lost");
 }
 
 int main(void)
