@@ -87,18 +87,20 @@ vvs_err vvs_scene_view_pose(const vvs_scene_opts *o, const vvs_camera *cam, cons
                             vvs_pose *cMo)
 {
     vvs_vec3 c;
-    vvs_real dist = o->rig ? VVS_R(0.30) : VVS_R(0.28);
+    vvs_real dist;
     int attempt;
     vvs_err rc = VVS_ERR_INVALID;
     if (!o || !cam || !obj || nobj < 1 || !cMo)
         return VVS_ERR_INVALID;
+    dist = o->rig ? VVS_R(0.30) : VVS_R(0.28);
     centroid(obj, nobj, &c);
     dist *= cam->p[VVS_P_PX] / (VVS_R(0.94) * (vvs_real)o->width);
-    for (attempt = 0; attempt < ATTEMPTS; attempt++, dist *= VVS_R(1.08)) {
+    for (attempt = 0; attempt < ATTEMPTS; attempt++) {
         vvs_synth_look_at(&c, dist, tilt_deg, az_deg, roll_deg, cMo);
         rc = inside(o, cam, cMo, obj, nobj);
         if (rc == VVS_OK)
             return VVS_OK;
+        dist *= VVS_R(1.08);
     }
     return rc;
 }

@@ -136,7 +136,6 @@ static vvs_err detect_in(vvs_tracker *t, const vvs_image *img, size_t img_len, c
 {
     vvs_image sub = *img;
     size_t off = 0;
-    int32_t k;
     vvs_err e;
     if (win) {
         int32_t ps = img->pixel_stride ? img->pixel_stride : 1;
@@ -149,11 +148,13 @@ static vvs_err detect_in(vvs_tracker *t, const vvs_image *img, size_t img_len, c
     }
     e = vvs_detect_target(&sub, img_len == SIZE_MAX ? SIZE_MAX : img_len - off, &t->target,
                           &t->opts.detect, t->work, t->work_len, t->pts, t->n, info);
-    if (e == VVS_OK && win)
+    if (e == VVS_OK && win) {
+        int32_t k;
         for (k = 0; k < t->n; k++) {
             t->pts[k].img.x += (vvs_real)win[0];
             t->pts[k].img.y += (vvs_real)win[1];
         }
+    }
     return e;
 }
 
@@ -210,6 +211,7 @@ vvs_err vvs_tracker_step(vvs_tracker *t, const vvs_image *img, size_t img_len,
     vvs_pose pose;
     if (!r)
         return VVS_ERR_INVALID;
+    memset(&pose, 0, sizeof pose);
     memset(r, 0, sizeof *r);
     r->state = VVS_TRACK_LOST;
     r->status = VVS_ERR_INVALID;
