@@ -13,6 +13,7 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include "vvs.h"
 #include "vvs/synth.h"
 
 #define NPTS 54
