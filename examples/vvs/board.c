@@ -5,14 +5,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 
 /* One set per run, like cli_load_points's (the view table is large). */
-static pts_set g_detected;
+static vvs_pts_set g_detected;
 
 /* The view name of a path: its base name with anything that is not a
  * printable non-space character replaced, made unique in s. */
-static void view_name(const pts_set *s, const char *path, char *name)
+static void view_name(const vvs_pts_set *s, const char *path, char *name)
 {
     const char *base = strrchr(path, '/');
     const char *src;
@@ -22,29 +22,29 @@ static void view_name(const pts_set *s, const char *path, char *name)
     for (pass = 0; pass < 2; pass++) {
         src = pass == 0 ? base : path;
         n = strlen(src);
-        if (n > PTS_NAME_MAX - 1)
-            src += n - (PTS_NAME_MAX - 1); /* keep the end: it tells files apart */
-        for (k = 0; src[k] && k < PTS_NAME_MAX - 1; k++)
+        if (n > VVS_PTS_NAME_MAX - 1)
+            src += n - (VVS_PTS_NAME_MAX - 1); /* keep the end: it tells files apart */
+        for (k = 0; src[k] && k < VVS_PTS_NAME_MAX - 1; k++)
             name[k] = (src[k] > ' ' && src[k] < 127) ? src[k] : '_';
         name[k] = '\0';
         if (k == 0)
             memcpy(name, "image", 6);
-        if (!pts_find(s, name))
+        if (!vvs_pts_find(s, name))
             return;
     }
     for (u = 2;; u++) {
         char tail[16];
         size_t tl = (size_t)snprintf(tail, sizeof tail, "~%d", u), keep = strlen(name);
-        if (keep + tl > PTS_NAME_MAX - 1)
-            keep = PTS_NAME_MAX - 1 - tl;
+        if (keep + tl > VVS_PTS_NAME_MAX - 1)
+            keep = VVS_PTS_NAME_MAX - 1 - tl;
         memcpy(name + keep, tail, tl + 1);
-        if (!pts_find(s, name))
+        if (!vvs_pts_find(s, name))
             return;
     }
 }
 
 int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, int n,
-                      pts_set **out, cli_image_result *res)
+                      vvs_pts_set **out, cli_image_result *res)
 {
     int32_t npts = t->rows * t->cols;
     vvs_point *storage = NULL, *pts = NULL;
@@ -67,18 +67,18 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
         cli_error(cmd, "out of memory");
         goto out;
     }
-    pts_init(&g_detected, storage, n * npts);
+    vvs_pts_init(&g_detected, storage, n * npts);
     for (i = 0; i < n; i++) {
         cli_image_result *r = &res[i];
-        image_grey img;
+        vvs_grey_image img;
         vvs_image view;
         vvs_err e;
-        diag d;
+        vvs_diag d;
         double t0;
         memset(r, 0, sizeof *r);
         r->path = paths[i];
         r->view = -1;
-        e = image_read(paths[i], &img, &d);
+        e = vvs_imgfile_read(paths[i], &img, &d);
         if (e != VVS_OK) {
             cli_diag(cmd, paths[i], &d);
             goto out;
@@ -90,7 +90,7 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
             cli_error(cmd, "%s: %dx%d pixels, but %s is %dx%d: all images must have one size",
                       paths[i], (int)img.width, (int)img.height, paths[0], (int)g_detected.width,
                       (int)g_detected.height);
-            image_free(&img);
+            vvs_grey_image_free(&img);
             goto out;
         }
         if (img.width > work_width) {
@@ -98,23 +98,23 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
             work_len = VVS_DETECT_WORK_LEN(img.width, t->rows, t->cols);
             nw = realloc(work, work_len * sizeof *work);
             if (!nw) {
-                image_free(&img);
+                vvs_grey_image_free(&img);
                 cli_error(cmd, "out of memory");
                 goto out;
             }
             work = nw;
             work_width = img.width;
         }
-        view = image_view(&img);
+        view = vvs_grey_image_view(&img);
         view_name(&g_detected, paths[i], r->name);
         t0 = cli_now_ms();
         e = vvs_detect_target(&view, (size_t)img.width * (size_t)img.height, t, NULL, work, work_len,
                          pts, npts, &r->info);
         r->ms = cli_now_ms() - t0;
-        image_free(&img);
+        vvs_grey_image_free(&img);
         r->status = e;
         if (e == VVS_OK) {
-            if (pts_add_view(&g_detected, r->name, NULL, pts, npts, &d) != VVS_OK) {
+            if (vvs_pts_add_view(&g_detected, r->name, NULL, pts, npts, &d) != VVS_OK) {
                 cli_error(cmd, "%s: %s", paths[i], d.msg);
                 goto out;
             }
@@ -144,7 +144,7 @@ out:
     free(work);
     if (rc != 0) {
         free(storage);
-        pts_init(&g_detected, NULL, 0);
+        vvs_pts_init(&g_detected, NULL, 0);
     }
     return rc;
 }
@@ -169,40 +169,40 @@ void cli_print_images(FILE *f, const cli_image_result *r, int32_t n)
         cli_print_image(f, &r[i]);
 }
 
-void cli_json_images(json_writer *w, const cli_image_result *r, int32_t n)
+void cli_json_images(vvs_json_writer *w, const cli_image_result *r, int32_t n)
 {
     int32_t i;
-    json_arr_begin(w);
+    vvs_json_arr_begin(w);
     for (i = 0; i < n; i++) {
-        json_obj_begin(w);
-        json_key(w, "path");
-        json_str(w, r[i].path);
-        json_key(w, "name");
-        json_str(w, r[i].name);
-        json_key(w, "found");
-        json_bool(w, r[i].status == VVS_OK);
-        json_key(w, "status");
-        json_str(w, cli_status_name(r[i].status));
-        json_key(w, "n_points");
-        json_int(w, (long)r[i].n);
-        json_key(w, "detail");
-        json_str(w, r[i].detail[0] ? r[i].detail : NULL);
-        json_key(w, "candidates");
-        json_int(w, (long)r[i].info.candidates);
-        json_key(w, "largest");
-        json_int(w, (long)r[i].info.largest);
-        json_key(w, "symmetric");
-        json_bool(w, r[i].info.symmetric != 0);
-        json_key(w, "contrast");
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.contrast : 0.0);
-        json_key(w, "spacing_px");
-        json_arr_begin_flat(w);
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.min_spacing_px : 0.0);
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.max_spacing_px : 0.0);
-        json_arr_end(w);
-        json_key(w, "ms");
-        json_num(w, r[i].ms);
-        json_obj_end(w);
+        vvs_json_obj_begin(w);
+        vvs_json_key(w, "path");
+        vvs_json_str(w, r[i].path);
+        vvs_json_key(w, "name");
+        vvs_json_str(w, r[i].name);
+        vvs_json_key(w, "found");
+        vvs_json_bool(w, r[i].status == VVS_OK);
+        vvs_json_key(w, "status");
+        vvs_json_str(w, cli_status_name(r[i].status));
+        vvs_json_key(w, "n_points");
+        vvs_json_int(w, (long)r[i].n);
+        vvs_json_key(w, "detail");
+        vvs_json_str(w, r[i].detail[0] ? r[i].detail : NULL);
+        vvs_json_key(w, "candidates");
+        vvs_json_int(w, (long)r[i].info.candidates);
+        vvs_json_key(w, "largest");
+        vvs_json_int(w, (long)r[i].info.largest);
+        vvs_json_key(w, "symmetric");
+        vvs_json_bool(w, r[i].info.symmetric != 0);
+        vvs_json_key(w, "contrast");
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.contrast : 0.0);
+        vvs_json_key(w, "spacing_px");
+        vvs_json_arr_begin_flat(w);
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.min_spacing_px : 0.0);
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.max_spacing_px : 0.0);
+        vvs_json_arr_end(w);
+        vvs_json_key(w, "ms");
+        vvs_json_num(w, r[i].ms);
+        vvs_json_obj_end(w);
     }
-    json_arr_end(w);
+    vvs_json_arr_end(w);
 }

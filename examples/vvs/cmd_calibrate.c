@@ -22,12 +22,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 #include "collect.h"
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 #include "scene.h"
 #include "source.h"
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 
 static const char usage_head[] =
     "usage: vvs calibrate --points FILE [options]\n"
@@ -89,7 +89,7 @@ static void print_usage(void)
 /* One solve over the views with use[i] set (all when use is NULL);
  * results for those views in poses / vrep.  errbuf receives a message on
  * failure. */
-static vvs_err solve(const pts_set *ps, const char *points, const vvs_view *all, const int *use,
+static vvs_err solve(const vvs_pts_set *ps, const char *points, const vvs_view *all, const int *use,
                      int intr, const vvs_camera *cam0, const vvs_solve_opts *opts, vvs_camera *cam,
                      vvs_pose *poses, vvs_view_report *vrep, vvs_report *rep, vvs_real *work,
                      size_t work_len, char *errbuf, size_t errcap)
@@ -161,7 +161,7 @@ int cmd_calibrate(int argc, char **argv)
     const char *frames_s = NULL, *max_frames_s = NULL, *min_move_s = NULL, *camera = NULL;
     int json = 0, tie = 0, drop = 0, i, rc_exit = CLI_USAGE, nimages = 0, src_opened = 0;
     char **images = NULL;
-    pts_set *ps = NULL;
+    vvs_pts_set *ps = NULL;
     vvs_model model;
     uint32_t fix = 0;
     vvs_solve_opts opts;
@@ -183,7 +183,7 @@ int cmd_calibrate(int argc, char **argv)
     collect_stats cst;
     int *use = NULL;
     int32_t n_out = 0, n_drop = 0, has_truth = 0;
-    char errbuf[256] = "", spec[TARGETSPEC_MAX_LEN] = "", desc[256] = "";
+    char errbuf[256] = "", spec[VVS_TARGETSPEC_MAX_LEN] = "", desc[256] = "";
 
     memset(&sa, 0, sizeof sa);
     memset(&cst, 0, sizeof cst);
@@ -291,7 +291,7 @@ int cmd_calibrate(int argc, char **argv)
         int live = sa.nsources > 0 && sa.kind != SRC_IMAGES;
         if (cli_parse_target(cmd, target_s, &target) != 0)
             goto out;
-        targetspec_format(&target, spec, sizeof spec);
+        vvs_targetspec_format(&target, spec, sizeof spec);
         if (camera && !(live && sa.kind == SRC_SYNTHETIC)) {
             cli_error(cmd, "--camera is for --synthetic only (the camera to render with)");
             goto out;
@@ -498,8 +498,8 @@ int cmd_calibrate(int argc, char **argv)
 
     /* Only a trusted result is written. */
     if (rc == VVS_OK && output) {
-        diag d;
-        if (camfile_write_file(output, &cam, (double)rep.err.rms_px, &d) != VVS_OK) {
+        vvs_diag d;
+        if (vvs_camfile_write_file(output, &cam, (double)rep.err.rms_px, &d) != VVS_OK) {
             cli_diag(cmd, output, &d);
             rc_exit = CLI_USAGE;
             goto out;

@@ -38,7 +38,7 @@ static const char usage[] =
     "Exit status 1 if a value misses its bound.\n";
 
 static vvs_point g_storage[(DEMO_VIEWS + 1) * SCENE_MAX_OBJ];
-static pts_set g_set;
+static vvs_pts_set g_set;
 static vvs_real g_work[VVS_CALIB_WORK_LEN(DEMO_VIEWS)];
 
 static int check(int *ok, int pass)
@@ -156,7 +156,7 @@ int cmd_demo(int argc, char **argv)
     o.width = 640;
     o.height = 480;
     vvs_scene_truth_camera(&o, &truth);
-    pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
+    vvs_pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
     rc = scene_make(&o, &truth, &g_set, poses_true, NULL);
     if (rc != VVS_OK) {
         cli_error("demo", "making the synthetic views failed: %s", vvs_strerror(rc));
@@ -248,7 +248,7 @@ int cmd_demo(int argc, char **argv)
         printf("\n3. The paper's set-up: one image of its three-plane rig (192 points),\n"
                "   its radial model (Kd in 1/px^2, at the observed pixel), 0.2 px noise\n");
         vvs_scene_truth_camera(&r, &rtruth);
-        pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
+        vvs_pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
         rc = scene_make(&r, &rtruth, &g_set, &rpose_true, NULL);
         if (rc != VVS_OK) {
             cli_error("demo", "making the rig view failed: %s", vvs_strerror(rc));

@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 #include "vvs/synth.h"
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 #include "vvs/render.h"
 
 static const char usage[] =
@@ -77,9 +77,9 @@ int cmd_render(int argc, char **argv)
     int32_t w = 640, h = 480, npts, inside = 0, k;
     int i, rc_exit = CLI_USAGE;
     vvs_err e;
-    diag d;
+    vvs_diag d;
     FILE *rep;
-    char spec[TARGETSPEC_MAX_LEN], comment[256];
+    char spec[VVS_TARGETSPEC_MAX_LEN], comment[256];
 
     for (i = 1; i < argc; i++) {
         const char *v;
@@ -251,26 +251,26 @@ int cmd_render(int argc, char **argv)
         if (tp[k].img.x >= VVS_R(-0.5) && tp[k].img.y >= VVS_R(-0.5) &&
             tp[k].img.x < (vvs_real)w - VVS_R(0.5) && tp[k].img.y < (vvs_real)h - VVS_R(0.5))
             inside++;
-    targetspec_format(&t, spec, sizeof spec);
+    vvs_targetspec_format(&t, spec, sizeof spec);
     snprintf(comment, sizeof comment, "vvs render %s", spec);
     view.data = pix;
     view.width = w;
     view.height = h;
     view.stride = w;
     view.pixel_stride = 1;
-    if (image_write(output, &view, comment, &d) != VVS_OK) {
+    if (vvs_imgfile_write(output, &view, comment, &d) != VVS_OK) {
         cli_diag(cmd, output, &d);
         goto out;
     }
     if (truth) {
-        static pts_set set;
+        static vvs_pts_set set;
         vvs_point *store = malloc((size_t)npts * sizeof *store);
         vvs_real pv[6];
-        char name[PTS_NAME_MAX];
+        char name[VVS_PTS_NAME_MAX];
         const char *b = base_name(output);
         size_t bl = strlen(b), j;
-        if (bl > PTS_NAME_MAX - 1)
-            b += bl - (PTS_NAME_MAX - 1);
+        if (bl > VVS_PTS_NAME_MAX - 1)
+            b += bl - (VVS_PTS_NAME_MAX - 1);
         for (j = 0; b[j]; j++)
             name[j] = (b[j] > ' ' && b[j] < 127) ? b[j] : '_';
         name[j] = '\0';
@@ -278,12 +278,12 @@ int cmd_render(int argc, char **argv)
             cli_error(cmd, "out of memory");
             goto out;
         }
-        pts_init(&set, store, npts);
+        vvs_pts_init(&set, store, npts);
         set.width = w;
         set.height = h;
         vvs_pose_to_vec(&cMo, pv);
-        if (pts_add_view(&set, name, pv, tp, npts, &d) != VVS_OK ||
-            pts_write_file(truth, &set, &d) != VVS_OK) {
+        if (vvs_pts_add_view(&set, name, pv, tp, npts, &d) != VVS_OK ||
+            vvs_pts_write_file(truth, &set, &d) != VVS_OK) {
             cli_diag(cmd, truth, &d);
             free(store);
             goto out;

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 #include "scene.h"
 
 static const char usage[] =
@@ -38,12 +38,12 @@ int cmd_synth(int argc, char **argv)
     int json = 0, guess = 0, i;
     vvs_scene_opts o;
     vvs_camera cam;
-    static pts_set set;
+    static vvs_pts_set set;
     vvs_point *storage;
     vvs_pose *poses;
     vvs_rng grng;
     vvs_err rc;
-    diag d;
+    vvs_diag d;
     FILE *rep;
 
     for (i = 1; i < argc; i++) {
@@ -153,7 +153,7 @@ int cmd_synth(int argc, char **argv)
         cli_error(cmd, "out of memory");
         return CLI_USAGE;
     }
-    pts_init(&set, storage, o.nviews * SCENE_MAX_OBJ);
+    vvs_pts_init(&set, storage, o.nviews * SCENE_MAX_OBJ);
     vvs_rng_seed(&grng, o.seed ^ 0x5eedULL);
     rc = scene_make(&o, &cam, &set, poses, guess ? &grng : NULL);
     if (rc != VVS_OK) {
@@ -162,63 +162,63 @@ int cmd_synth(int argc, char **argv)
         free(poses);
         return CLI_SOLVE_FAILED;
     }
-    if (pts_write_file(output, &set, &d) != VVS_OK) {
+    if (vvs_pts_write_file(output, &set, &d) != VVS_OK) {
         cli_diag(cmd, output, &d);
         free(storage);
         free(poses);
         return CLI_USAGE;
     }
-    if (truth && camfile_write_file(truth, &cam, -1.0, &d) != VVS_OK) {
+    if (truth && vvs_camfile_write_file(truth, &cam, -1.0, &d) != VVS_OK) {
         cli_diag(cmd, truth, &d);
         free(storage);
         free(poses);
         return CLI_USAGE;
     }
     if (json) {
-        json_writer w;
+        vvs_json_writer w;
         int32_t np = vvs_model_nparams(cam.model);
-        json_init(&w, rep, 1);
-        json_obj_begin(&w);
-        json_key(&w, "model");
-        json_str(&w, vvs_model_name(cam.model));
-        json_key(&w, "image_size");
-        json_arr_begin_flat(&w);
-        json_int(&w, (long)cam.width);
-        json_int(&w, (long)cam.height);
-        json_arr_end(&w);
-        json_key(&w, "intrinsics");
-        json_obj_begin(&w);
+        vvs_json_init(&w, rep, 1);
+        vvs_json_obj_begin(&w);
+        vvs_json_key(&w, "model");
+        vvs_json_str(&w, vvs_model_name(cam.model));
+        vvs_json_key(&w, "image_size");
+        vvs_json_arr_begin_flat(&w);
+        vvs_json_int(&w, (long)cam.width);
+        vvs_json_int(&w, (long)cam.height);
+        vvs_json_arr_end(&w);
+        vvs_json_key(&w, "intrinsics");
+        vvs_json_obj_begin(&w);
         for (i = 0; i < 4; i++) {
-            json_key(&w, vvs_param_name(cam.model, i));
-            json_num(&w, (double)cam.p[i]);
+            vvs_json_key(&w, vvs_param_name(cam.model, i));
+            vvs_json_num(&w, (double)cam.p[i]);
         }
-        json_obj_end(&w);
-        json_key(&w, "distortion");
-        json_obj_begin(&w);
+        vvs_json_obj_end(&w);
+        vvs_json_key(&w, "distortion");
+        vvs_json_obj_begin(&w);
         for (i = 4; i < np; i++) {
-            json_key(&w, vvs_param_name(cam.model, i));
-            json_num(&w, (double)cam.p[i]);
+            vvs_json_key(&w, vvs_param_name(cam.model, i));
+            vvs_json_num(&w, (double)cam.p[i]);
         }
-        json_obj_end(&w);
-        json_key(&w, "views");
-        json_arr_begin(&w);
+        vvs_json_obj_end(&w);
+        vvs_json_key(&w, "views");
+        vvs_json_arr_begin(&w);
         for (i = 0; i < o.nviews; i++) {
             vvs_real v[6];
             int k;
             vvs_pose_to_vec(&poses[i], v);
-            json_obj_begin(&w);
-            json_key(&w, "name");
-            json_str(&w, set.views[i].name);
-            json_key(&w, "pose");
-            json_arr_begin_flat(&w);
+            vvs_json_obj_begin(&w);
+            vvs_json_key(&w, "name");
+            vvs_json_str(&w, set.views[i].name);
+            vvs_json_key(&w, "pose");
+            vvs_json_arr_begin_flat(&w);
             for (k = 0; k < 6; k++)
-                json_num(&w, (double)v[k]);
-            json_arr_end(&w);
-            json_obj_end(&w);
+                vvs_json_num(&w, (double)v[k]);
+            vvs_json_arr_end(&w);
+            vvs_json_obj_end(&w);
         }
-        json_arr_end(&w);
-        json_obj_end(&w);
-        if (json_end(&w) != VVS_OK) {
+        vvs_json_arr_end(&w);
+        vvs_json_obj_end(&w);
+        if (vvs_json_end(&w) != VVS_OK) {
             free(storage);
             free(poses);
             cli_error(cmd, "writing the JSON output failed");

@@ -16,7 +16,7 @@
 
 #include "scene.h"
 #include "source.h"
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 #include "vvs/track.h"
 
 #define DEFAULT_TARGET "chessboard:9x6:0.025"
@@ -73,15 +73,15 @@ typedef struct stats {
     double t_first, t_last;
 } stats;
 
-static void print_pose_json(json_writer *w, const vvs_pose *p)
+static void print_pose_json(vvs_json_writer *w, const vvs_pose *p)
 {
     vvs_real v[6];
     int k;
     vvs_pose_to_vec(p, v);
-    json_arr_begin_flat(w);
+    vvs_json_arr_begin_flat(w);
     for (k = 0; k < 6; k++)
-        json_num(w, (double)v[k]);
-    json_arr_end(w);
+        vvs_json_num(w, (double)v[k]);
+    vvs_json_arr_end(w);
 }
 
 int cmd_track(int argc, char **argv)
@@ -102,7 +102,7 @@ int cmd_track(int argc, char **argv)
     vvs_vec2 *pred = NULL;
     int32_t fw = 0, fh = 0, consecutive_timeouts = 0;
     stats st;
-    char desc[256] = "", spec[TARGETSPEC_MAX_LEN];
+    char desc[256] = "", spec[VVS_TARGETSPEC_MAX_LEN];
 
     memset(&sa, 0, sizeof sa);
     memset(&to, 0, sizeof to);
@@ -226,7 +226,7 @@ int cmd_track(int argc, char **argv)
         cli_error(cmd, "out of memory");
         goto out;
     }
-    targetspec_format(&t, spec, sizeof spec);
+    vvs_targetspec_format(&t, spec, sizeof spec);
     if (!json && !quiet) {
         printf("track: %s, %s, camera %s %s\n", spec, desc, vvs_model_name(cam.model),
                camera ? camera : intr ? "--intrinsics" : "(synthetic truth)");
@@ -243,7 +243,7 @@ int cmd_track(int argc, char **argv)
     while (!g_stop && (max_frames < 0 || st.frames < max_frames)) {
         src_frame f;
         vvs_track_result r;
-        diag d;
+        vvs_diag d;
         double t_pose, lat, age = -1.0, erot = -1.0, etr = -1.0;
         vvs_err e = src_next(&f, (int32_t)timeout_ms, &d);
         if (e == VVS_ERR_NOT_FOUND && sc.kind == SRC_IMAGES)
@@ -333,54 +333,54 @@ int cmd_track(int argc, char **argv)
             }
         }
         if (json) {
-            json_writer w;
-            json_init(&w, stdout, 0);
-            json_obj_begin(&w);
-            json_key(&w, "seq");
-            json_int(&w, (long)f.sequence);
-            json_key(&w, "t");
-            json_num(&w, (double)f.timestamp_ns * 1e-9);
+            vvs_json_writer w;
+            vvs_json_init(&w, stdout, 0);
+            vvs_json_obj_begin(&w);
+            vvs_json_key(&w, "seq");
+            vvs_json_int(&w, (long)f.sequence);
+            vvs_json_key(&w, "t");
+            vvs_json_num(&w, (double)f.timestamp_ns * 1e-9);
             if (f.path) {
-                json_key(&w, "file");
-                json_str(&w, f.path);
+                vvs_json_key(&w, "file");
+                vvs_json_str(&w, f.path);
             }
-            json_key(&w, "state");
-            json_str(&w, vvs_track_state_name(r.state));
-            json_key(&w, "status");
-            json_str(&w, cli_status_name(r.status));
-            json_key(&w, "pose");
+            vvs_json_key(&w, "state");
+            vvs_json_str(&w, vvs_track_state_name(r.state));
+            vvs_json_key(&w, "status");
+            vvs_json_str(&w, cli_status_name(r.status));
+            vvs_json_key(&w, "pose");
             if (r.state != VVS_TRACK_LOST)
                 print_pose_json(&w, &r.pose);
             else
-                json_null(&w);
-            json_key(&w, "rms_px");
-            json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.rms_px : (double)NAN);
-            json_key(&w, "max_px");
-            json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.max_px : (double)NAN);
-            json_key(&w, "iterations");
-            json_int(&w, (long)r.iterations);
-            json_key(&w, "termination");
-            json_str(&w, cli_term_name(r.termination));
-            json_key(&w, "windowed");
-            json_bool(&w, r.windowed);
-            json_key(&w, "latency_ms");
-            json_num(&w, lat);
-            json_key(&w, "capture_ms");
-            json_num(&w, f.acquire_ms);
+                vvs_json_null(&w);
+            vvs_json_key(&w, "rms_px");
+            vvs_json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.rms_px : (double)NAN);
+            vvs_json_key(&w, "max_px");
+            vvs_json_num(&w, r.state != VVS_TRACK_LOST ? (double)r.err.max_px : (double)NAN);
+            vvs_json_key(&w, "iterations");
+            vvs_json_int(&w, (long)r.iterations);
+            vvs_json_key(&w, "termination");
+            vvs_json_str(&w, cli_term_name(r.termination));
+            vvs_json_key(&w, "windowed");
+            vvs_json_bool(&w, r.windowed);
+            vvs_json_key(&w, "latency_ms");
+            vvs_json_num(&w, lat);
+            vvs_json_key(&w, "capture_ms");
+            vvs_json_num(&w, f.acquire_ms);
             if (age >= 0.0) {
-                json_key(&w, "age_ms");
-                json_num(&w, age);
+                vvs_json_key(&w, "age_ms");
+                vvs_json_num(&w, age);
             }
             if (f.has_truth) {
-                json_key(&w, "truth");
+                vvs_json_key(&w, "truth");
                 print_pose_json(&w, &f.truth);
-                json_key(&w, "err_rot_deg");
-                json_num(&w, erot >= 0.0 ? erot : (double)NAN);
-                json_key(&w, "err_trans_mm");
-                json_num(&w, etr >= 0.0 ? etr : (double)NAN);
+                vvs_json_key(&w, "err_rot_deg");
+                vvs_json_num(&w, erot >= 0.0 ? erot : (double)NAN);
+                vvs_json_key(&w, "err_trans_mm");
+                vvs_json_num(&w, etr >= 0.0 ? etr : (double)NAN);
             }
-            json_obj_end(&w);
-            if (json_end(&w) != VVS_OK) {
+            vvs_json_obj_end(&w);
+            if (vvs_json_end(&w) != VVS_OK) {
                 src_release(&f);
                 cli_error(cmd, "writing the JSON output failed");
                 goto out;
@@ -414,67 +414,67 @@ int cmd_track(int argc, char **argv)
         double mlat = st.frames ? st.lat_sum / (double)st.frames : 0.0;
         double mcap = st.frames ? st.cap_sum / (double)st.frames : 0.0;
         if (json) {
-            json_writer w;
-            json_init(&w, stdout, 0);
-            json_obj_begin(&w);
-            json_key(&w, "summary");
-            json_obj_begin(&w);
-            json_key(&w, "target");
-            json_str(&w, spec);
-            json_key(&w, "source");
-            json_str(&w, desc);
-            json_key(&w, "image_size");
-            json_arr_begin_flat(&w);
-            json_int(&w, (long)fw);
-            json_int(&w, (long)fh);
-            json_arr_end(&w);
-            json_key(&w, "frames");
-            json_int(&w, st.frames);
-            json_key(&w, "detected");
-            json_int(&w, st.detected);
-            json_key(&w, "tracked");
-            json_int(&w, st.tracked);
-            json_key(&w, "lost");
-            json_int(&w, st.lost);
-            json_key(&w, "windowed");
-            json_int(&w, st.windowed);
-            json_key(&w, "timeouts");
-            json_int(&w, st.timeouts);
-            json_key(&w, "dropped");
-            json_int(&w, st.dropped);
-            json_key(&w, "max_iter");
-            json_int(&w, (long)tr.opts.max_iter);
-            json_key(&w, "iterations_mean");
-            json_num(&w, posed ? (double)st.iters_sum / (double)posed : 0.0);
-            json_key(&w, "iterations_max");
-            json_int(&w, st.iters_max);
-            json_key(&w, "latency_ms_mean");
-            json_num(&w, mlat);
-            json_key(&w, "latency_ms_max");
-            json_num(&w, st.lat_max);
-            json_key(&w, "capture_ms_mean");
-            json_num(&w, mcap);
+            vvs_json_writer w;
+            vvs_json_init(&w, stdout, 0);
+            vvs_json_obj_begin(&w);
+            vvs_json_key(&w, "summary");
+            vvs_json_obj_begin(&w);
+            vvs_json_key(&w, "target");
+            vvs_json_str(&w, spec);
+            vvs_json_key(&w, "source");
+            vvs_json_str(&w, desc);
+            vvs_json_key(&w, "image_size");
+            vvs_json_arr_begin_flat(&w);
+            vvs_json_int(&w, (long)fw);
+            vvs_json_int(&w, (long)fh);
+            vvs_json_arr_end(&w);
+            vvs_json_key(&w, "frames");
+            vvs_json_int(&w, st.frames);
+            vvs_json_key(&w, "detected");
+            vvs_json_int(&w, st.detected);
+            vvs_json_key(&w, "tracked");
+            vvs_json_int(&w, st.tracked);
+            vvs_json_key(&w, "lost");
+            vvs_json_int(&w, st.lost);
+            vvs_json_key(&w, "windowed");
+            vvs_json_int(&w, st.windowed);
+            vvs_json_key(&w, "timeouts");
+            vvs_json_int(&w, st.timeouts);
+            vvs_json_key(&w, "dropped");
+            vvs_json_int(&w, st.dropped);
+            vvs_json_key(&w, "max_iter");
+            vvs_json_int(&w, (long)tr.opts.max_iter);
+            vvs_json_key(&w, "iterations_mean");
+            vvs_json_num(&w, posed ? (double)st.iters_sum / (double)posed : 0.0);
+            vvs_json_key(&w, "iterations_max");
+            vvs_json_int(&w, st.iters_max);
+            vvs_json_key(&w, "latency_ms_mean");
+            vvs_json_num(&w, mlat);
+            vvs_json_key(&w, "latency_ms_max");
+            vvs_json_num(&w, st.lat_max);
+            vvs_json_key(&w, "capture_ms_mean");
+            vvs_json_num(&w, mcap);
             if (st.age_sum > 0.0) {
-                json_key(&w, "age_ms_mean");
-                json_num(&w, st.age_sum / (double)st.frames);
+                vvs_json_key(&w, "age_ms_mean");
+                vvs_json_num(&w, st.age_sum / (double)st.frames);
             }
-            json_key(&w, "fps");
-            json_num(&w, fps);
-            json_key(&w, "processing_fps");
-            json_num(&w, mlat > 0.0 ? 1e3 / mlat : 0.0);
+            vvs_json_key(&w, "fps");
+            vvs_json_num(&w, fps);
+            vvs_json_key(&w, "processing_fps");
+            vvs_json_num(&w, mlat > 0.0 ? 1e3 / mlat : 0.0);
             if (st.with_truth) {
-                json_key(&w, "err_rot_deg_mean");
-                json_num(&w, st.rot_sum / (double)st.with_truth);
-                json_key(&w, "err_rot_deg_max");
-                json_num(&w, st.rot_max);
-                json_key(&w, "err_trans_mm_mean");
-                json_num(&w, st.tr_sum / (double)st.with_truth);
-                json_key(&w, "err_trans_mm_max");
-                json_num(&w, st.tr_max);
+                vvs_json_key(&w, "err_rot_deg_mean");
+                vvs_json_num(&w, st.rot_sum / (double)st.with_truth);
+                vvs_json_key(&w, "err_rot_deg_max");
+                vvs_json_num(&w, st.rot_max);
+                vvs_json_key(&w, "err_trans_mm_mean");
+                vvs_json_num(&w, st.tr_sum / (double)st.with_truth);
+                vvs_json_key(&w, "err_trans_mm_max");
+                vvs_json_num(&w, st.tr_max);
             }
-            json_obj_end(&w);
-            json_obj_end(&w);
-            if (json_end(&w) != VVS_OK) {
+            vvs_json_obj_end(&w);
+            vvs_json_obj_end(&w);
+            if (vvs_json_end(&w) != VVS_OK) {
                 cli_error(cmd, "writing the JSON output failed");
                 goto out;
             }

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static pts_set g_collected;
+static vvs_pts_set g_collected;
 
 /* Mean distance between the corners of two views of the same target. */
 static double mean_move(const vvs_point *a, const vvs_point *b, int32_t n)
@@ -20,7 +20,7 @@ static double mean_move(const vvs_point *a, const vvs_point *b, int32_t n)
 }
 
 int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *o,
-                      pts_set **out, collect_stats *st, vvs_pose *truth)
+                      vvs_pts_set **out, collect_stats *st, vvs_pose *truth)
 {
     int32_t n = t->rows * t->cols, width = 0;
     vvs_point *storage, *pts;
@@ -35,11 +35,11 @@ int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *
         cli_error(cmd, "out of memory");
         goto out;
     }
-    pts_init(&g_collected, storage, o->nviews * n);
+    vvs_pts_init(&g_collected, storage, o->nviews * n);
     while (g_collected.nviews < o->nviews && st->frames < o->max_frames) {
         src_frame f;
         vvs_detect_info info;
-        diag d;
+        vvs_diag d;
         vvs_err e = src_next(&f, o->timeout_ms, &d);
         int32_t v, keep = 1;
         double nearest = 1e300;
@@ -90,7 +90,7 @@ int cli_collect_views(const char *cmd, const vvs_target *t, const collect_opts *
         if (keep) {
             char name[32];
             snprintf(name, sizeof name, "frame%06lu", (unsigned long)f.sequence);
-            if (pts_add_view(&g_collected, name, NULL, pts, n, &d) != VVS_OK) {
+            if (vvs_pts_add_view(&g_collected, name, NULL, pts, n, &d) != VVS_OK) {
                 src_release(&f);
                 cli_error(cmd, "%s", d.msg);
                 goto out;
@@ -110,7 +110,7 @@ out:
     free(work);
     if (rc != 0) {
         free(storage);
-        pts_init(&g_collected, NULL, 0);
+        vvs_pts_init(&g_collected, NULL, 0);
     }
     return rc;
 }

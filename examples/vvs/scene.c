@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-vvs_err scene_make(const vvs_scene_opts *o, const vvs_camera *cam, pts_set *s, vvs_pose *poses,
+vvs_err scene_make(const vvs_scene_opts *o, const vvs_camera *cam, vvs_pts_set *s, vvs_pose *poses,
                    vvs_rng *guess_rng)
 {
     static vvs_vec3 obj[SCENE_MAX_OBJ];
@@ -18,7 +18,7 @@ vvs_err scene_make(const vvs_scene_opts *o, const vvs_camera *cam, pts_set *s, v
         char name[16];
         vvs_real g[6];
         vvs_err rc;
-        diag d;
+        vvs_diag d;
         rc = vvs_scene_view(o, cam, obj, nobj, i, &rng, &poses[i]);
         if (rc == VVS_OK)
             rc = vvs_synth_observe(cam, &poses[i], obj, nobj, o->noise_px, &rng, pts);
@@ -33,7 +33,7 @@ vvs_err scene_make(const vvs_scene_opts *o, const vvs_camera *cam, pts_set *s, v
             for (k = 3; k < 6; k++)
                 g[k] += VVS_R(0.02) * vvs_rng_gauss(guess_rng);
         }
-        rc = pts_add_view(s, name, guess_rng ? g : NULL, pts, nobj, &d);
+        rc = vvs_pts_add_view(s, name, guess_rng ? g : NULL, pts, nobj, &d);
         if (rc != VVS_OK)
             return rc;
     }

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 #include "vvs/capture_fake.h"
 #include "vvs/capture_v4l2.h"
 #ifdef VVS_WITH_LIBCAMERA
@@ -170,7 +170,7 @@ static struct {
     int have_glob;
     char *const *paths;
     int32_t npaths, next;
-    image_grey img;
+    vvs_grey_image img;
     int32_t width, height;
 } S;
 
@@ -404,31 +404,31 @@ void src_size(int32_t *w, int32_t *h)
     *h = S.height;
 }
 
-vvs_err src_next(src_frame *f, int32_t timeout_ms, diag *d)
+vvs_err src_next(src_frame *f, int32_t timeout_ms, vvs_diag *d)
 {
     double t0 = cli_now_ms();
     vvs_err e;
     memset(f, 0, sizeof *f);
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!S.open)
         return VVS_ERR_INVALID;
     if (S.kind == SRC_IMAGES) {
         if (S.next >= S.npaths)
             return VVS_ERR_NOT_FOUND;
         f->path = S.paths[S.next];
-        image_free(&S.img);
-        e = image_read(f->path, &S.img, d);
+        vvs_grey_image_free(&S.img);
+        e = vvs_imgfile_read(f->path, &S.img, d);
         if (e != VVS_OK)
             return e;
         if (S.next == 0) {
             S.width = S.img.width;
             S.height = S.img.height;
         } else if (S.img.width != S.width || S.img.height != S.height) {
-            diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)S.img.width,
+            vvs_diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)S.img.width,
                      (int)S.img.height, (int)S.width, (int)S.height);
             return VVS_ERR_UNSUPPORTED;
         }
-        f->image = image_view(&S.img);
+        f->image = vvs_grey_image_view(&S.img);
         f->sequence = (uint32_t)S.next;
         f->timestamp_ns = (uint64_t)S.next * 1000000000u / 30u;
         S.next++;
@@ -467,7 +467,7 @@ void src_close(void)
     }
     if (S.have_glob)
         globfree(&S.g);
-    image_free(&S.img);
+    vvs_grey_image_free(&S.img);
     free(S.mem);
     free(S.work);
     S.mem = NULL;

@@ -73,7 +73,7 @@ int src_open(const char *cmd, const src_config *c, char *desc, size_t cap);
 
 /* The next frame.  VVS_OK; VVS_ERR_NOT_FOUND after the last image; the
  * port's error otherwise (d says more for images). */
-vvs_err src_next(src_frame *f, int32_t timeout_ms, diag *d);
+vvs_err src_next(src_frame *f, int32_t timeout_ms, vvs_diag *d);
 
 /* Give the frame back. */
 void src_release(src_frame *f);
