@@ -51,11 +51,10 @@ LDLIBS += -lm
 LIB := $(BUILDDIR)/libvvs.a
 CORE_OBJ := $(call vvs_core_obj,$(BUILDDIR))
 
-# Host layer (src/host/, include/vvs/host/: file formats, may allocate) and
-# the CLI helpers still in examples/common; objects under $(BUILDDIR)/host/,
-# not under a /src/ path (that is the core's).
-HOST_SRC := $(sort $(wildcard src/host/*.c examples/common/*.c))
-HOST_OBJ := $(patsubst src/host/%.c,$(BUILDDIR)/host/%.o,$(patsubst examples/%.c,$(BUILDDIR)/examples/%.o,$(HOST_SRC)))
+# Host layer (src/host/, include/vvs/host/: file formats, may allocate);
+# objects under $(BUILDDIR)/host/, not under a /src/ path (that is the core's).
+HOST_SRC := $(sort $(wildcard src/host/*.c))
+HOST_OBJ := $(patsubst src/host/%.c,$(BUILDDIR)/host/%.o,$(HOST_SRC))
 HOSTLIB := $(BUILDDIR)/libvvs_host.a
 CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
 CLI := $(BUILDDIR)/vvs
@@ -69,7 +68,7 @@ TEST_BIN := $(patsubst tests/unit/%.c,$(BUILDDIR)/tests/%,$(TEST_C)) \
             $(patsubst tests/unit/%.cpp,$(BUILDDIR)/tests/%,$(TEST_CXX))
 # Shell-driven tests of the tool (skipped under EXEC= cross runs).
 TEST_SH := $(if $(EXEC),,$(sort $(wildcard tests/cli/test_*.sh)))
-TEST_CPPFLAGS := -Itests/support -Iexamples/common -I/usr/include/eigen3
+TEST_CPPFLAGS := -Itests/support -I/usr/include/eigen3
 TEST_LIBS := -lcmocka -lm
 
 # Module fragments (ports, firmware, cross checks, benchmarks) add their own
@@ -108,7 +107,7 @@ $(HOSTLIB): $(HOST_OBJ)
 	rm -f $@ && $(AR) rcs $@ $^
 $(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) $(CLI_SRC) $(CLI_EXTRA_LIBS) $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(CLI_SRC) $(CLI_EXTRA_LIBS) $(HOSTLIB) $(LIB) $(LDFLAGS) $(LDLIBS) $(CLI_EXTRA_LDLIBS) -o $@
 
 # aarch64-linux-gnu-gcc 12 (float) ICEs vectorising a reduction in this test
 $(BUILDDIR)/tests/test_pose_engine: TEST_CPPFLAGS += -fno-tree-vectorize

@@ -53,7 +53,7 @@ endif
 
 $(BENCH_DIR)/obj/%.o: tests/bench/%.cpp | deps-bench
 	@mkdir -p $(dir $@)
-	$(CXX) $(VVS_CFLAGS) -Iexamples/common $(BENCH_PEER_CFLAGS) $(BENCH_CXXFLAGS) -MMD -MP -c $< -o $@
+	$(CXX) $(VVS_CFLAGS) $(BENCH_PEER_CFLAGS) $(BENCH_CXXFLAGS) -MMD -MP -c $< -o $@
 
 $(BENCH_BIN): $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvs_host.a $(BENCH_LIBDIR)/libvvs.a
 	$(CXX) $(BENCH_CXXFLAGS) $(BENCH_OBJ) $(BENCH_LIBDIR)/libvvs_host.a $(BENCH_LIBDIR)/libvvs.a $(BENCH_LDLIBS) -o $@

@@ -138,9 +138,9 @@ $(CORE_OBJ) $(APP_OBJ) $(BENCH_ELF:.elf=.o) $(ELF) $(BENCH_ELF): $(FW_STAMP)
 HOST_LIB = $(GENDIR)/host-$(1)/libvvs.a
 $(foreach r,double float,$(eval $(call vvs_core_rules,$(GENDIR)/host-$(r),$$(HOSTCC),ar,$$(HOST_CFLAGS) $(call vvs_cflags,$(r)))))
 ifneq ($(FW_NO_GEN),1)
-$(GENDIR)/gen_data: gen_data.c $(VVS_DIR)/examples/common/synth.c $(call HOST_LIB,double)
+$(GENDIR)/gen_data: gen_data.c $(call HOST_LIB,double)
 	@mkdir -p $(dir $@)
-	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) -I$(VVS_DIR)/examples/common $^ -lm -o $@
+	$(HOSTCC) $(HOST_CFLAGS) $(HOST_DOUBLE_CFLAGS) $^ -lm -o $@
 $(DATA_C): $(GENDIR)/gen_data
 	$< > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@
 HOST_DESC = $(shell $(HOSTCC) -dumpmachine) $(notdir $(HOSTCC)) $(shell $(HOSTCC) -dumpversion) -O2 -ffp-contract=off

@@ -1,63 +1,28 @@
-/* track.c - frame-to-frame tracking of a planar target (see track.h). */
-#include "track.h"
+/* track.c - frame-to-frame tracking of a planar target (see vvs/track.h). */
+#include "vvs/track.h"
 
-#include <math.h>
 #include <string.h>
+#include "vvs/pose.h"
+#include "vmath.h"
 
 #define DEFAULT_MAX_ITER 10
 #define DEFAULT_MAX_RMS VVS_R(1.0)
-#define MIN_MARGIN 16.0    /* pixels: the detector wants corners 7 px inside */
-#define MARGIN_SPACINGS 1.0
-#define MIN_WINDOW 24      /* pixels: a smaller window is not worth it */
+#define MIN_MARGIN VVS_R(16.0) /* pixels: the detector wants corners 7 px inside */
+#define MARGIN_SPACINGS VVS_R(1.0)
+#define MIN_WINDOW 24          /* pixels: a smaller window is not worth it */
 
-const char *track_state_name(track_state s)
+const char *vvs_track_state_name(vvs_track_state s)
 {
     switch (s) {
-    case TRACK_DETECTED: return "detected";
-    case TRACK_TRACKED: return "tracked";
+    case VVS_TRACK_DETECTED: return "detected";
+    case VVS_TRACK_TRACKED: return "tracked";
     default: return "lost";
     }
 }
 
-vvs_err track_detect(const vvs_image *img, size_t img_len, const vvs_target *t,
-                     const track_opts *opts, vvs_real *work, size_t work_len, vvs_point *pts,
-                     int32_t pts_cap, track_detect_info *info)
-{
-    vvs_err e;
-    if (info)
-        memset(info, 0, sizeof *info);
-    if (!t)
-        return VVS_ERR_INVALID;
-    if (t->type == VVS_TARGET_CHESSBOARD) {
-        vvs_chessboard_info ci;
-        memset(&ci, 0, sizeof ci);
-        e = vvs_detect_chessboard(img, img_len, t, opts ? &opts->chessboard : NULL, work,
-                                  work_len, pts, pts_cap, &ci);
-        if (info) {
-            info->candidates = ci.candidates;
-            info->largest = ci.largest;
-            info->symmetric = ci.symmetric;
-            info->contrast = ci.contrast;
-            info->min_spacing_px = ci.min_spacing_px;
-            info->max_spacing_px = ci.max_spacing_px;
-        }
-    } else {
-        vvs_circles_info ci;
-        memset(&ci, 0, sizeof ci);
-        e = vvs_detect_circles(img, img_len, t, opts ? &opts->circles : NULL, work, work_len, pts,
-                               pts_cap, &ci);
-        if (info) {
-            info->candidates = ci.blobs;
-            info->largest = ci.largest;
-            info->symmetric = ci.symmetric;
-        }
-    }
-    return e;
-}
-
-vvs_err tracker_init(tracker *t, const vvs_target *tg, const vvs_camera *cam,
-                     const track_opts *opts, vvs_real *work, size_t work_len, vvs_point *pts,
-                     vvs_point *tmp, vvs_vec2 *pred, int32_t n)
+vvs_err vvs_tracker_init(vvs_tracker *t, const vvs_target *tg, const vvs_camera *cam,
+                         const vvs_track_opts *opts, vvs_real *work, size_t work_len,
+                         vvs_point *pts, vvs_point *tmp, vvs_vec2 *pred, int32_t n)
 {
     vvs_err e;
     if (!t || !tg || !cam || !work || !pts || !tmp || !pred)
@@ -86,7 +51,17 @@ vvs_err tracker_init(tracker *t, const vvs_target *tg, const vvs_camera *cam,
     return VVS_OK;
 }
 
-void tracker_reset(tracker *t)
+vvs_err vvs_tracker_set_work(vvs_tracker *t, vvs_real *work, size_t work_len)
+{
+    if (!t || !work)
+        return VVS_ERR_INVALID;
+    t->work = work;
+    t->work_len = work_len;
+    t->have_pose = 0;
+    return VVS_OK;
+}
+
+void vvs_tracker_reset(vvs_tracker *t)
 {
     if (t)
         t->have_pose = 0;
@@ -94,61 +69,60 @@ void tracker_reset(tracker *t)
 
 /* Predicted pixels of every point under the previous pose; 0 when one
  * cannot be predicted (behind the camera, distortion not invertible). */
-static int predict(tracker *t)
+static int predict(vvs_tracker *t)
 {
     int32_t k;
     for (k = 0; k < t->n; k++) {
-        vvs_vec3 X, Xc;
-        vvs_vec2 xn;
+        vvs_vec3 X;
         vvs_target_point(&t->target, k, &X);
-        vvs_pose_apply(&t->pose, &X, &Xc);
-        if (!(Xc.z > VVS_R(1e-6)))
-            return 0;
-        xn.x = Xc.x / Xc.z;
-        xn.y = Xc.y / Xc.z;
-        if (vvs_camera_distort(&t->cam, &xn, &t->pred[k]) != VVS_OK)
+        if (vvs_camera_observe(&t->cam, &t->pose, &X, &t->pred[k]) != VVS_OK)
             return 0;
     }
     return 1;
 }
 
-static double dist2(const vvs_vec2 *a, const vvs_vec2 *b)
+static vvs_real dist2(const vvs_vec2 *a, const vvs_vec2 *b)
 {
-    double dx = (double)a->x - (double)b->x, dy = (double)a->y - (double)b->y;
+    vvs_real dx = a->x - b->x, dy = a->y - b->y;
     return dx * dx + dy * dy;
+}
+
+/* Largest squared distance between neighbours of the prediction, pixels^2. */
+static vvs_real max_spacing2(const vvs_tracker *t)
+{
+    vvs_real sp = VVS_R(0.0);
+    int32_t k, cols = t->target.cols;
+    for (k = 0; k < t->n; k++) {
+        if (k % cols + 1 < cols)
+            sp = vvs__max(sp, dist2(&t->pred[k], &t->pred[k + 1]));
+        if (k + cols < t->n)
+            sp = vvs__max(sp, dist2(&t->pred[k], &t->pred[k + cols]));
+    }
+    return sp;
 }
 
 /* The search window around the prediction, clipped to the frame; 0 when
  * it is empty or too small to bother. */
-static int window(const tracker *t, const vvs_image *img, int32_t win[4])
+static int window(const vvs_tracker *t, const vvs_image *img, int32_t win[4])
 {
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300, sp = 0.0, m;
-    int32_t k, cols = t->target.cols;
+    vvs_real x0 = VVS__REAL_MAX, y0 = VVS__REAL_MAX, x1 = -VVS__REAL_MAX, y1 = -VVS__REAL_MAX, m;
+    int32_t k;
     for (k = 0; k < t->n; k++) {
-        double x = (double)t->pred[k].x, y = (double)t->pred[k].y;
-        if (x < x0) x0 = x;
-        if (x > x1) x1 = x;
-        if (y < y0) y0 = y;
-        if (y > y1) y1 = y;
-        if (k % cols + 1 < cols && dist2(&t->pred[k], &t->pred[k + 1]) > sp)
-            sp = dist2(&t->pred[k], &t->pred[k + 1]);
-        if (k + cols < t->n && dist2(&t->pred[k], &t->pred[k + cols]) > sp)
-            sp = dist2(&t->pred[k], &t->pred[k + cols]);
+        x0 = vvs__min(x0, t->pred[k].x);
+        x1 = vvs__max(x1, t->pred[k].x);
+        y0 = vvs__min(y0, t->pred[k].y);
+        y1 = vvs__max(y1, t->pred[k].y);
     }
     /* a chessboard's outer squares reach one spacing beyond its corners, a
      * disc its radius (< one spacing) beyond its centre */
-    m = t->opts.margin_px > VVS_R(0.0) ? (double)t->opts.margin_px : MARGIN_SPACINGS * sqrt(sp);
-    if (m < MIN_MARGIN)
-        m = MIN_MARGIN;
-    x0 = floor(x0 - m);
-    y0 = floor(y0 - m);
-    x1 = ceil(x1 + m) + 1.0;
-    y1 = ceil(y1 + m) + 1.0;
-    if (x0 < 0.0) x0 = 0.0;
-    if (y0 < 0.0) y0 = 0.0;
-    if (x1 > (double)img->width) x1 = (double)img->width;
-    if (y1 > (double)img->height) y1 = (double)img->height;
-    if (!(x1 - x0 >= MIN_WINDOW && y1 - y0 >= MIN_WINDOW))
+    m = t->opts.margin_px > VVS_R(0.0) ? t->opts.margin_px
+                                       : MARGIN_SPACINGS * vvs__sqrt(max_spacing2(t));
+    m = vvs__max(m, MIN_MARGIN);
+    x0 = vvs__max(vvs__floor(x0 - m), VVS_R(0.0));
+    y0 = vvs__max(vvs__floor(y0 - m), VVS_R(0.0));
+    x1 = vvs__min(vvs__ceil(x1 + m) + VVS_R(1.0), (vvs_real)img->width);
+    y1 = vvs__min(vvs__ceil(y1 + m) + VVS_R(1.0), (vvs_real)img->height);
+    if (!(x1 - x0 >= (vvs_real)MIN_WINDOW && y1 - y0 >= (vvs_real)MIN_WINDOW))
         return 0;
     win[0] = (int32_t)x0;
     win[1] = (int32_t)y0;
@@ -157,12 +131,11 @@ static int window(const tracker *t, const vvs_image *img, int32_t win[4])
     return 1;
 }
 
-static vvs_err detect_in(tracker *t, const vvs_image *img, size_t img_len, const int32_t *win,
-                         track_detect_info *info)
+static vvs_err detect_in(vvs_tracker *t, const vvs_image *img, size_t img_len, const int32_t *win,
+                         vvs_detect_info *info)
 {
     vvs_image sub = *img;
     size_t off = 0;
-    int32_t k;
     vvs_err e;
     if (win) {
         int32_t ps = img->pixel_stride ? img->pixel_stride : 1;
@@ -173,13 +146,15 @@ static vvs_err detect_in(tracker *t, const vvs_image *img, size_t img_len, const
         sub.width = win[2] - win[0];
         sub.height = win[3] - win[1];
     }
-    e = track_detect(&sub, img_len == SIZE_MAX ? SIZE_MAX : img_len - off, &t->target, &t->opts,
-                     t->work, t->work_len, t->pts, t->n, info);
-    if (e == VVS_OK && win)
+    e = vvs_detect_target(&sub, img_len == SIZE_MAX ? SIZE_MAX : img_len - off, &t->target,
+                          &t->opts.detect, t->work, t->work_len, t->pts, t->n, info);
+    if (e == VVS_OK && win) {
+        int32_t k;
         for (k = 0; k < t->n; k++) {
             t->pts[k].img.x += (vvs_real)win[0];
             t->pts[k].img.y += (vvs_real)win[1];
         }
+    }
     return e;
 }
 
@@ -189,15 +164,15 @@ static vvs_err detect_in(tracker *t, const vvs_image *img, size_t img_len, const
  * grid only when rows is even, which is when the detector says symmetric);
  * quarter turns exist for square lattices: circles with rows == cols,
  * chessboards with rows == cols even. */
-static int follow_prediction(tracker *t)
+static int follow_prediction(vvs_tracker *t)
 {
     int32_t rows = t->target.rows, cols = t->target.cols, n = t->n, k, m, best = 0, nmaps = 2;
-    double cost[4];
+    vvs_real cost[4];
     if (rows == cols && (t->target.type == VVS_TARGET_CIRCLES ||
                          (t->target.type == VVS_TARGET_CHESSBOARD && rows % 2 == 0)))
         nmaps = 4;
     for (m = 0; m < nmaps; m++) {
-        cost[m] = 0.0;
+        cost[m] = VVS_R(0.0);
         for (k = 0; k < n; k++) {
             int32_t i = k / cols, j = k % cols, src;
             switch (m) {
@@ -227,7 +202,8 @@ static int follow_prediction(tracker *t)
     return 1;
 }
 
-vvs_err tracker_step(tracker *t, const vvs_image *img, size_t img_len, track_result *r)
+vvs_err vvs_tracker_step(vvs_tracker *t, const vvs_image *img, size_t img_len,
+                         vvs_track_result *r)
 {
     int have_pred = 0;
     vvs_err e = VVS_ERR_NOT_FOUND;
@@ -235,8 +211,9 @@ vvs_err tracker_step(tracker *t, const vvs_image *img, size_t img_len, track_res
     vvs_pose pose;
     if (!r)
         return VVS_ERR_INVALID;
+    memset(&pose, 0, sizeof pose);
     memset(r, 0, sizeof *r);
-    r->state = TRACK_LOST;
+    r->state = VVS_TRACK_LOST;
     r->status = VVS_ERR_INVALID;
     if (!t || !img || vvs_image_check(img, img_len) != VVS_OK)
         return r->status;
@@ -277,24 +254,24 @@ vvs_err tracker_step(tracker *t, const vvs_image *img, size_t img_len, track_res
         pose = t->pose;
         e = vvs_pose_solve(&t->cam, t->pts, t->n, &so, &pose, &rep);
         if (e == VVS_OK && rep.err.rms_px <= t->opts.max_rms_px) {
-            r->state = TRACK_TRACKED;
+            r->state = VVS_TRACK_TRACKED;
         } else {
             r->retried = 1;
             e = VVS_ERR_NOT_FOUND;
         }
     }
-    if (r->state != TRACK_TRACKED) {
+    if (r->state != VVS_TRACK_TRACKED) {
         memset(&rep, 0, sizeof rep);
         e = vvs_pose_estimate(&t->cam, t->pts, t->n, NULL, &pose, &rep, NULL);
         if (e == VVS_OK)
-            r->state = TRACK_DETECTED;
+            r->state = VVS_TRACK_DETECTED;
     }
     r->iterations = rep.iterations;
     r->termination = rep.termination;
     r->err = rep.err;
     if (e != VVS_OK) {
         t->have_pose = 0;
-        r->state = TRACK_LOST;
+        r->state = VVS_TRACK_LOST;
         r->status = e;
         return e;
     }

@@ -1,5 +1,5 @@
-/* track.h - following a known planar target from frame to frame (host
- * side; no heap: the caller owns every buffer).
+/* vvs/track.h - following a known planar target from frame to frame (no
+ * heap: the caller owns every buffer).
  *
  * Theory.  Each frame goes through four steps.
  *  1. Search window.  With the pose of the previous frame, the target's
@@ -8,7 +8,8 @@
  *     frame, so its cost falls with the area.  If the target is not found
  *     there, or there is no previous pose, the whole frame is searched.
  *     (The detectors have no entry point that refines given points, so
- *     every frame is a detection; the window is what tracking saves.)
+ *     every frame is a detection, by vvs_detect_target; the window is what
+ *     tracking saves.)
  *  2. Order.  A chessboard with rows + cols even looks the same after a
  *     half turn (a square one with rows even after a quarter turn), so do
  *     every symmetric circle grid and an asymmetric one with rows even; the
@@ -28,64 +29,49 @@
 
 #include <stddef.h>
 #include <stdint.h>
-#include "vvs.h"
+#include "vvs/types.h"
+#include "vvs/error.h"
+#include "vvs/camera.h"
 #include "vvs/detect.h"
+#include "vvs/image.h"
+#include "vvs/solve.h"
 #include "vvs/target.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum track_state {
-    TRACK_LOST = 0,     /* no target, or no pose */
-    TRACK_DETECTED = 1, /* pose solved from scratch */
-    TRACK_TRACKED = 2   /* pose refined from the previous frame's */
-} track_state;
+typedef enum vvs_track_state {
+    VVS_TRACK_LOST = 0,     /* no target, or no pose */
+    VVS_TRACK_DETECTED = 1, /* pose solved from scratch */
+    VVS_TRACK_TRACKED = 2   /* pose refined from the previous frame's */
+} vvs_track_state;
 
 /* "lost", "detected", "tracked". */
-const char *track_state_name(track_state s);
+const char *vvs_track_state_name(vvs_track_state s);
 
-/* What a detector saw, for either kind of target. */
-typedef struct track_detect_info {
-    int32_t candidates;      /* X-corner candidates / elliptic blobs kept */
-    int32_t largest;         /* points in the largest consistent group */
-    int32_t symmetric;       /* 1: the image position rule chose the origin */
-    vvs_real contrast;       /* chessboard: bright - dark at the corners, grey
-                                levels; circles: 0 */
-    vvs_real min_spacing_px; /* chessboard: shortest / longest neighbour distance */
-    vvs_real max_spacing_px; /*   of the board, pixels; circles: 0 */
-} track_detect_info;
-
-#define TRACK__MAX(a, b) ((a) > (b) ? (a) : (b))
-/* Reals of detector workspace for frames up to width pixels wide, any
- * target type of rows x cols points (an integer constant expression). */
-#define TRACK_WORK_LEN(width, rows, cols)                                                        \
-    TRACK__MAX(VVS_CHESSBOARD_WORK_LEN(width, rows, cols), VVS_CIRCLES_WORK_LEN(width, rows, cols))
+/* Reals of tracker workspace for frames up to width pixels wide, any target
+ * type of rows x cols points (an integer constant expression). */
+#define VVS_TRACK_WORK_LEN(width, rows, cols) VVS_DETECT_WORK_LEN(width, rows, cols)
 
 /* Options.  A zeroed struct means all defaults. */
-typedef struct track_opts {
-    int32_t max_iter;     /* VVS iterations of a tracked frame's solve; 0 -> 10 */
-    vvs_real max_rms_px;  /* a tracked solve ending above this RMS, pixels, is
-                             redone from scratch; 0 -> 1.0 */
-    vvs_real margin_px;   /* search window beyond the predicted points, pixels;
-                             0 -> 1.5 x the largest predicted spacing, >= 16 */
-    int32_t full_frame;   /* nonzero: always search the whole frame */
-    vvs_chessboard_opts chessboard; /* passed to the chessboard detector */
-    vvs_circles_opts circles;       /* passed to the circle-grid detector */
-} track_opts;
+typedef struct vvs_track_opts {
+    int32_t max_iter;       /* VVS iterations of a tracked frame's solve; 0 -> 10 */
+    vvs_real max_rms_px;    /* a tracked solve ending above this RMS, pixels, is
+                               redone from scratch; 0 -> 1.0 */
+    vvs_real margin_px;     /* search window beyond the predicted points, pixels;
+                               0 -> 1.5 x the largest predicted spacing, >= 16 */
+    int32_t full_frame;     /* nonzero: always search the whole frame */
+    vvs_detect_opts detect; /* passed to the detector of the target's type */
+} vvs_track_opts;
 
-/* Detect t (any type) in img with the detector for its type; opts may be
- * NULL.  As vvs_detect_chessboard / vvs_detect_circles; info may be NULL. */
-vvs_err track_detect(const vvs_image *img, size_t img_len, const vvs_target *t,
-                     const track_opts *opts, vvs_real *work, size_t work_len, vvs_point *pts,
-                     int32_t pts_cap, track_detect_info *info);
-
-typedef struct tracker {
-    /* set by tracker_init, read-only afterwards */
+typedef struct vvs_tracker {
+    /* ---- internal: set by vvs_tracker_init / vvs_tracker_set_work, do not
+     * write ---- */
     vvs_target target;
     vvs_camera cam;
-    track_opts opts;
-    vvs_real *work;   /* TRACK_WORK_LEN(max width, rows, cols) reals */
+    vvs_track_opts opts;
+    vvs_real *work;   /* VVS_TRACK_WORK_LEN(max width, rows, cols) reals */
     size_t work_len;
     vvs_point *pts;   /* rows * cols: the last frame's correspondences */
     vvs_vec2 *pred;   /* rows * cols: predicted pixels */
@@ -94,11 +80,11 @@ typedef struct tracker {
     /* ---- internal: state between frames ---- */
     int32_t have_pose;
     vvs_pose pose;    /* cMo of the last frame that had one */
-} tracker;
+} vvs_tracker;
 
 /* What one frame gave. */
-typedef struct track_result {
-    track_state state;
+typedef struct vvs_track_result {
+    vvs_track_state state;
     vvs_err status;        /* VVS_OK unless LOST: VVS_ERR_NOT_FOUND (no target) or
                               the solver's / detector's error */
     vvs_pose pose;         /* cMo (metres, theta-u); valid unless LOST */
@@ -111,23 +97,28 @@ typedef struct track_result {
     int32_t retried;       /* a tracked solve was refused and redone from scratch */
     const vvs_point *pts;  /* the frame's correspondences (rows * cols) when the
                               target was found, else NULL; valid until the next step */
-    track_detect_info info; /* the detector's account (last search) */
-} track_result;
+    vvs_detect_info info;  /* the detector's account (last search) */
+} vvs_track_result;
 
 /* Set up t for target tg (a chessboard or a circle grid) seen by cam, with
- * the caller's buffers: work[work_len] (TRACK_WORK_LEN of the widest
+ * the caller's buffers: work[work_len] (VVS_TRACK_WORK_LEN of the widest
  * frame), pts[n], tmp[n], pred[n] with n >= rows * cols.  opts may be NULL.
  * VVS_ERR_INVALID / VVS_ERR_CAPACITY. */
-vvs_err tracker_init(tracker *t, const vvs_target *tg, const vvs_camera *cam,
-                     const track_opts *opts, vvs_real *work, size_t work_len, vvs_point *pts,
-                     vvs_point *tmp, vvs_vec2 *pred, int32_t n);
+vvs_err vvs_tracker_init(vvs_tracker *t, const vvs_target *tg, const vvs_camera *cam,
+                         const vvs_track_opts *opts, vvs_real *work, size_t work_len,
+                         vvs_point *pts, vvs_point *tmp, vvs_vec2 *pred, int32_t n);
+
+/* Swap in another detector workspace work[work_len] (e.g. a larger one for
+ * wider frames) and forget the previous pose.  VVS_ERR_INVALID. */
+vvs_err vvs_tracker_set_work(vvs_tracker *t, vvs_real *work, size_t work_len);
 
 /* Process one frame (img_len readable bytes, SIZE_MAX if unknown); *r is
  * always written.  Returns r->status. */
-vvs_err tracker_step(tracker *t, const vvs_image *img, size_t img_len, track_result *r);
+vvs_err vvs_tracker_step(vvs_tracker *t, const vvs_image *img, size_t img_len,
+                         vvs_track_result *r);
 
 /* Forget the previous pose: the next frame is searched from scratch. */
-void tracker_reset(tracker *t);
+void vvs_tracker_reset(vvs_tracker *t);
 
 #ifdef __cplusplus
 }
