@@ -208,7 +208,7 @@ inline PoseResult estimatePose(const vvs_camera &cam, const std::vector<vvs_poin
     if (!sizes_ok) return r;
     vvs_pose p = toPose(Eigen::Isometry3d::Identity());
     vvs_real amb = 0;
-    r.status = vvs_pose_estimate(&cam, pts.data(), (int32_t)pts.size(), opts, &p, &r.report, &amb);
+    r.status = vvs_pose_estimate(&cam, pts.data(), (int32_t)pts.size(), opts, &p, &amb, &r.report);
     if (r.status == VVS_OK) r.cMo = toIsometry(p);
     r.ambiguity = (double)amb;
     return r;
@@ -296,10 +296,10 @@ inline void calibRun(bool linearInit, const vvs_camera &cam, const std::vector<v
     std::vector<vvs_real> work(VVS_CALIB_WORK_LEN(nv));
     std::vector<vvs_view_report> vrep(nv);
     vvs_camera c = cam;
-    r.status = linearInit ? vvs_calibrate(&c, views.data(), (int32_t)nv, p.data(), opts, work.data(), work.size(),
-                                          &r.report, vrep.data())
-                          : vvs_calib_solve(&c, views.data(), (int32_t)nv, p.data(), opts, work.data(), work.size(),
-                                            &r.report, vrep.data());
+    r.status = linearInit ? vvs_calibrate(&c, views.data(), (int32_t)nv, opts, work.data(), work.size(),
+                                          p.data(), &r.report, vrep.data())
+                          : vvs_calib_solve(&c, views.data(), (int32_t)nv, opts, work.data(), work.size(),
+                                            p.data(), &r.report, vrep.data());
     if (r.status == VVS_OK) {
         r.camera = c;
         for (std::size_t v = 0; v < nv; v++) r.cMo[v] = toIsometry(p[v]);
@@ -381,7 +381,7 @@ inline vvs_err_stats reprojStats(const vvs_camera &cam, const Eigen::Isometry3d 
     vvs_err e = VVS_ERR_INVALID;
     if (makePoints(obj, img, pts)) {
         const vvs_pose p = toPose(cMo);
-        e = vvs_reproj_stats(&cam, &p, pts.data(), (int32_t)pts.size(), &st);
+        e = vvs_reproj_stats(&cam, pts.data(), (int32_t)pts.size(), &p, &st);
     }
     if (status) *status = e;
     return st;

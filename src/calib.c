@@ -25,9 +25,9 @@ static vvs_err check_views(const vvs_view *views, int32_t nviews)
     return VVS_OK;
 }
 
-vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews,
                         const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
-                        vvs_report *rep, vvs_view_report *vrep)
+                        vvs_pose *poses, vvs_report *rep, vvs_view_report *vrep)
 {
     vvs__fmap fm;
     vvs_err e;
@@ -60,8 +60,8 @@ static vvs_err view_pose(const vvs_camera *cam, const vvs_view *view, vvs_pose *
     if (e != VVS_OK)
         return e;
     *pose = a;
-    if (planar && vvs_reproj_stats(cam, &a, view->pts, view->n, &sa) == VVS_OK &&
-        vvs_reproj_stats(cam, &b, view->pts, view->n, &sb) == VVS_OK && sb.rms_px < sa.rms_px)
+    if (planar && vvs_reproj_stats(cam, view->pts, view->n, &a, &sa) == VVS_OK &&
+        vvs_reproj_stats(cam, view->pts, view->n, &b, &sb) == VVS_OK && sb.rms_px < sa.rms_px)
         *pose = b;
     return VVS_OK;
 }
@@ -129,9 +129,9 @@ vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, v
     return VVS_OK;
 }
 
-vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews,
                       const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
-                      vvs_report *rep, vvs_view_report *vrep)
+                      vvs_pose *poses, vvs_report *rep, vvs_view_report *vrep)
 {
     vvs_camera c;
     vvs_solve_opts o, o1;
@@ -173,12 +173,12 @@ vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vv
         o1 = o;
         o1.fix = o.fix | dist_mask;
         o1.budget_ok = 1;
-        e = vvs_calib_solve(&c, views, nviews, tmp, &o1, work, elen, &r1, NULL);
+        e = vvs_calib_solve(&c, views, nviews, &o1, work, elen, tmp, &r1, NULL);
         if (e != VVS_OK && e != VVS_ERR_SINGULAR)
             return e;
     }
     /* stage 2: the requested model */
-    e = vvs_calib_solve(&c, views, nviews, tmp, &o, work, elen, rep, vrep);
+    e = vvs_calib_solve(&c, views, nviews, &o, work, elen, tmp, rep, vrep);
     if (rep)
         rep->iterations += r1.iterations;
     if (e != VVS_OK)

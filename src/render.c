@@ -227,8 +227,8 @@ static void setup_ctx(rctx *c, const vvs_target *t, const vvs_camera *cam, const
 }
 
 vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_pose *cMo,
-                          const vvs_render_opts *opts, vvs_image_mut *out, vvs_real *work,
-                          size_t work_len, vvs_point *truth, int32_t truth_cap)
+                          const vvs_render_opts *opts, vvs_real *work, size_t work_len,
+                          vvs_image_mut *out, vvs_point *truth, int32_t truth_cap)
 {
     vvs_render_opts o;
     rctx c;

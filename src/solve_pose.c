@@ -2,6 +2,7 @@
  * one-view cases of the VVS engines, with their workspace on the stack. */
 #include <string.h>
 #include "vvs/pose.h"
+#include "vvs/calib.h"
 #include "solver.h"
 #include "vmath.h"
 
@@ -117,8 +118,8 @@ vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
     return VVS_OK;
 }
 
-vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
-                         int32_t n, vvs_err_stats *st)
+vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                         const vvs_pose *pose, vvs_err_stats *st)
 {
     vvs__fmap fm;
     vvs__sums s;
@@ -153,8 +154,8 @@ vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_
 #define ALT_EXACT VVS_R(0.5)
 
 vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
-                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
-                          vvs_real *ambiguity)
+                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_real *ambiguity,
+                          vvs_report *rep)
 {
     vvs_pose cand[2];
     vvs_report r[2];
@@ -175,8 +176,8 @@ vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n
         vvs_real ang, dist;
         vvs_pose_distance(&cand[0], &cand[1], &ang, &dist);
         planar = ang > VVS_R(1e-6); /* fronto-parallel: one candidate */
-        if (planar && vvs_reproj_stats(cam, &cand[0], pts, n, &s0) == VVS_OK &&
-            vvs_reproj_stats(cam, &cand[1], pts, n, &s1) == VVS_OK && s1.rms_px < s0.rms_px) {
+        if (planar && vvs_reproj_stats(cam, pts, n, &cand[0], &s0) == VVS_OK &&
+            vvs_reproj_stats(cam, pts, n, &cand[1], &s1) == VVS_OK && s1.rms_px < s0.rms_px) {
             vvs_pose t = cand[0];
             cand[0] = cand[1];
             cand[1] = t;

@@ -51,6 +51,6 @@ vvs_err motion_render(void *user, uint32_t sequence, uint64_t timestamp_ns,
     ro = sc->render;
     ro.seed = sc->render.seed * 0x9E3779B97F4A7C15ULL + sequence;
     frame = *out;
-    return vvs_render_target(&sc->target, &sc->cam, &cMo, &ro, &frame, sc->work, sc->work_len,
+    return vvs_render_target(&sc->target, &sc->cam, &cMo, &ro, sc->work, sc->work_len, &frame,
                              NULL, 0);
 }

@@ -285,7 +285,7 @@ vvs_err tracker_step(tracker *t, const vvs_image *img, size_t img_len, track_res
     }
     if (r->state != TRACK_TRACKED) {
         memset(&rep, 0, sizeof rep);
-        e = vvs_pose_estimate(&t->cam, t->pts, t->n, NULL, &pose, &rep, NULL);
+        e = vvs_pose_estimate(&t->cam, t->pts, t->n, NULL, &pose, NULL, &rep);
         if (e == VVS_OK)
             r->state = TRACK_DETECTED;
     }

@@ -19,7 +19,7 @@ void fw_run_pose_estimate(fw_results *r)
     memset(&r->pose_est, 0, sizeof r->pose_est);
     r->pose_est_ambiguity = VVS_R(0.0);
     r->pose_est_err = vvs_pose_estimate(&fw_cam, fw_pose_pts, FW_NPTS, NULL, &r->pose_est,
-                                        &r->pose_est_rep, &r->pose_est_ambiguity);
+                                        &r->pose_est_ambiguity, &r->pose_est_rep);
 }
 
 void fw_run_calibrate(fw_results *r)
@@ -36,6 +36,7 @@ void fw_run_calibrate(fw_results *r)
     r->calib_cam.width = fw_cam.width;
     r->calib_cam.height = fw_cam.height;
     memset(r->calib_poses, 0, sizeof r->calib_poses);
-    r->calib_err = vvs_calibrate(&r->calib_cam, views, FW_NVIEWS, r->calib_poses, NULL, calib_work,
-                                 sizeof calib_work / sizeof calib_work[0], &r->calib_rep, NULL);
+    r->calib_err = vvs_calibrate(&r->calib_cam, views, FW_NVIEWS, NULL, calib_work,
+                                 sizeof calib_work / sizeof calib_work[0], r->calib_poses,
+                                 &r->calib_rep, NULL);
 }

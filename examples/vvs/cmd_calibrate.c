@@ -133,9 +133,9 @@ static vvs_err solve(const pts_set *ps, const char *points, const vvs_view *all,
             k++;
         }
         if (rc == VVS_OK)
-            rc = vvs_calib_solve(cam, views, m, vp, opts, work, work_len, rep, vr);
+            rc = vvs_calib_solve(cam, views, m, opts, work, work_len, vp, rep, vr);
     } else {
-        rc = vvs_calibrate(cam, views, m, vp, opts, work, work_len, rep, vr);
+        rc = vvs_calibrate(cam, views, m, opts, work, work_len, vp, rep, vr);
     }
     if (rc != VVS_OK && errbuf[0] == '\0')
         snprintf(errbuf, errcap, "calibration failed: %s", vvs_strerror(rc));

@@ -177,8 +177,8 @@ int cmd_demo(int argc, char **argv)
     cam.height = o.height;
     memset(&opts, 0, sizeof opts);
     opts.fix = o.fix;
-    rc = vvs_calibrate(&cam, views, DEMO_VIEWS, poses, &opts, g_work,
-                       sizeof g_work / sizeof g_work[0], &rep, vrep);
+    rc = vvs_calibrate(&cam, views, DEMO_VIEWS, &opts, g_work, sizeof g_work / sizeof g_work[0],
+                       poses, &rep, vrep);
     if (rc != VVS_OK) {
         printf("  calibration FAILED: %s\n", vvs_strerror(rc));
         print_solver(&rep);
@@ -222,7 +222,7 @@ int cmd_demo(int argc, char **argv)
         if (rc == VVS_OK)
             rc = synth_observe(&truth, &poses_true[DEMO_VIEWS], obj, nobj, 0.2, &rng, pts);
         if (rc == VVS_OK)
-            rc = vvs_pose_estimate(&cam, pts, nobj, NULL, &est, &rep, &amb);
+            rc = vvs_pose_estimate(&cam, pts, nobj, NULL, &est, &amb, &rep);
         if (rc != VVS_OK) {
             printf("  pose FAILED: %s\n", vvs_strerror(rc));
             return CLI_SOLVE_FAILED;
@@ -260,8 +260,8 @@ int cmd_demo(int argc, char **argv)
         rcam.width = r.width;
         rcam.height = r.height;
         memset(&opts, 0, sizeof opts);
-        rc = vvs_calibrate(&rcam, &rview, 1, &rpose, &opts, g_work,
-                           sizeof g_work / sizeof g_work[0], &rep, vrep);
+        rc = vvs_calibrate(&rcam, &rview, 1, &opts, g_work, sizeof g_work / sizeof g_work[0],
+                           &rpose, &rep, vrep);
         if (rc != VVS_OK) {
             printf("  calibration FAILED: %s\n", vvs_strerror(rc));
             print_solver(&rep);

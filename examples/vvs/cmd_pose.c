@@ -199,7 +199,7 @@ int cmd_pose(int argc, char **argv)
             vvs_pose tmp;
             int32_t planar = 0;
             v->method = "estimate";
-            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &rep, &amb);
+            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &amb, &rep);
             /* The ambiguity is reported for planar targets only (0: both
              * starts reached the same minimum); ask the initialiser which. */
             if (rc == VVS_OK && vvs_pose_init(&cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&

@@ -238,7 +238,7 @@ int cmd_render(int argc, char **argv)
     frame.width = w;
     frame.height = h;
     frame.stride = w;
-    e = vvs_render_target(&t, &cam, &cMo, &ro, &frame, work, VVS_RENDER_WORK_LEN(w), tp, npts);
+    e = vvs_render_target(&t, &cam, &cMo, &ro, work, VVS_RENDER_WORK_LEN(w), &frame, tp, npts);
     if (e != VVS_OK) {
         if (e == VVS_ERR_BEHIND_CAMERA)
             cli_error(cmd, "cannot render: a point of the target is behind the camera (check "

@@ -1,4 +1,4 @@
-/* vvs/calib.h - multi-image calibration by virtual visual servoing.
+/* vvs/calib.h - calibration by virtual visual servoing: one image, n images.
  *
  * Theory.  n views share the l free intrinsics; each has its own pose, so
  * there are 6n + l unknowns (eq. 8-10).  The interaction matrix is block
@@ -22,6 +22,12 @@
 extern "C" {
 #endif
 
+/* Pose and intrinsics from one image (6 + l unknowns): *cam and *pose are the
+ * initial guess and receive the result (untouched on failure).  opts->fix selects the parameters
+ * held fixed (e.g. the distortion of a planar target seen once). */
+vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
+                         const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
+
 /* One view: a caller array of correspondences. */
 typedef struct vvs_view {
     const vvs_point *pts;
@@ -36,9 +42,9 @@ typedef struct vvs_view {
 /* Multi-image calibration from initial intrinsics *cam and poses[nviews]
  * (both receive the result on success, untouched on failure).
  * vrep (may be NULL) receives nviews per-view reports. */
-vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+vvs_err vvs_calib_solve(vvs_camera *cam, const vvs_view *views, int32_t nviews,
                         const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
-                        vvs_report *rep, vvs_view_report *vrep);
+                        vvs_pose *poses, vvs_report *rep, vvs_view_report *vrep);
 
 /* Linear initialisation with no guess.  cam->model, cam->width and
  * cam->height must be set (width/height give the principal point fallback).
@@ -53,9 +59,9 @@ vvs_err vvs_calib_init(vvs_camera *cam, const vvs_view *views, int32_t nviews, v
  * distortion-free stage first, then the requested model.  Parameters held
  * fixed by opts->fix keep the caller's values in *cam (the linear
  * initialisation's values are used for the free ones). */
-vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews, vvs_pose *poses,
+vvs_err vvs_calibrate(vvs_camera *cam, const vvs_view *views, int32_t nviews,
                       const vvs_solve_opts *opts, vvs_real *work, size_t work_len,
-                      vvs_report *rep, vvs_view_report *vrep);
+                      vvs_pose *poses, vvs_report *rep, vvs_view_report *vrep);
 
 #ifdef __cplusplus
 }

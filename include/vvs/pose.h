@@ -1,4 +1,4 @@
-/* vvs/pose.h - pose (and one-image calibration) by virtual visual servoing.
+/* vvs/pose.h - pose by virtual visual servoing (calibration: vvs/calib.h).
  *
  * Memory: nothing is stored per point; the normal equations are accumulated
  * point by point, so the RAM a pose solve needs is the caller's point array
@@ -22,12 +22,6 @@ extern "C" {
 vvs_err vvs_pose_solve(const vvs_camera *cam, const vvs_point *pts, int32_t n,
                        const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
 
-/* Pose and intrinsics from one image (6 + l unknowns): *cam and *pose are the
- * initial guess and receive the result.  opts->fix selects the parameters
- * held fixed (e.g. the distortion of a planar target seen once). */
-vvs_err vvs_calib_single(vvs_camera *cam, const vvs_point *pts, int32_t n,
-                         const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep);
-
 /* Linear initial pose with no guess: homography decomposition for planar
  * targets (n >= 4) and for 4-5 non-coplanar points (on their best-fit
  * plane: approximate), DLT for 6+ non-planar points, on pixels undistorted
@@ -45,12 +39,12 @@ vvs_err vvs_pose_init(const vvs_camera *cam, const vvs_point *pts, int32_t n, vv
  * target).  The second minimum is refined fully whenever the ratio exceeds
  * 0.5; below that it had 2 iterations and the ratio is a lower estimate. */
 vvs_err vvs_pose_estimate(const vvs_camera *cam, const vvs_point *pts, int32_t n,
-                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_report *rep,
-                          vvs_real *ambiguity);
+                          const vvs_solve_opts *opts, vvs_pose *pose, vvs_real *ambiguity,
+                          vvs_report *rep);
 
 /* Reprojection error statistics of pts under cam and pose. */
-vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_pose *pose, const vvs_point *pts,
-                         int32_t n, vvs_err_stats *st);
+vvs_err vvs_reproj_stats(const vvs_camera *cam, const vvs_point *pts, int32_t n,
+                         const vvs_pose *pose, vvs_err_stats *st);
 
 #ifdef __cplusplus
 }

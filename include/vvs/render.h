@@ -84,8 +84,8 @@ typedef struct vvs_render_opts {
  * (a target point at or behind the camera plane), or the camera's error
  * for a point that cannot be distorted.  out is untouched on error. */
 vvs_err vvs_render_target(const vvs_target *t, const vvs_camera *cam, const vvs_pose *cMo,
-                          const vvs_render_opts *opts, vvs_image_mut *out, vvs_real *work,
-                          size_t work_len, vvs_point *truth, int32_t truth_cap);
+                          const vvs_render_opts *opts, vvs_real *work, size_t work_len,
+                          vvs_image_mut *out, vvs_point *truth, int32_t truth_cap);
 
 #ifdef __cplusplus
 }

@@ -36,6 +36,26 @@ typedef double vvs_real;
 #define VVS_EPS 2.2204460492503131e-16 /* machine epsilon of vvs_real */
 #endif
 
+/* Precision check at link time.  Every translation unit that includes this
+ * header references the symbol of its precision, vvs_abi_double_v1 or
+ * vvs_abi_float_v1, and the library defines only the one it was built with
+ * (src/abi.c): a program compiled with -DVVS_USE_FLOAT linked with a double
+ * libvvs (or the reverse) fails to link ("undefined reference to
+ * vvs_abi_float_v1") instead of passing reals of the wrong size.  The
+ * reference is an address in a non-allocated, retained ELF section
+ * (.vvs_abi): no code, no flash, no RAM, kept by --gc-sections and -s.  It
+ * needs a GNU-compatible compiler, an ELF target and binutils >= 2.36 (the
+ * "R" section flag); elsewhere, or with -DVVS_NO_ABI_CHECK, there is no
+ * check.  _v1 is bumped when a public struct changes layout. */
+#ifdef VVS_USE_FLOAT
+#define VVS_ABI_SYMBOL "vvs_abi_float_v1"
+#else
+#define VVS_ABI_SYMBOL "vvs_abi_double_v1"
+#endif
+#if defined(__GNUC__) && defined(__ELF__) && !defined(VVS_NO_ABI_CHECK) && !defined(VVS__ABI_DEFINE)
+__asm__(".pushsection .vvs_abi,\"R\",%progbits\n\t.dc.a " VVS_ABI_SYMBOL "\n\t.popsection");
+#endif
+
 typedef struct vvs_vec2 {
     vvs_real x, y;
 } vvs_vec2;

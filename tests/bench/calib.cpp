@@ -193,8 +193,8 @@ void add_vvs(const std::shared_ptr<CalibShared> &S, const char *name, vvs_model 
     };
     r.call = [st](int) {
         vvs_report rep;
-        st->e = vvs_calibrate(&st->cam, st->views.data(), (int32_t)st->views.size(), st->poses.data(), nullptr,
-                              st->work.data(), st->work.size(), &rep, nullptr);
+        st->e = vvs_calibrate(&st->cam, st->views.data(), (int32_t)st->views.size(), nullptr, st->work.data(),
+                              st->work.size(), st->poses.data(), &rep, nullptr);
         st->iters = rep.iterations;
     };
     std::string nm = name;

@@ -162,8 +162,8 @@ void add_vvs(const std::shared_ptr<PoseShared> &S, bool guess, std::vector<Run> 
         if (guess)
             e = vvs_pose_solve(&P->cam, T.pts.data(), (int32_t)T.pts.size(), nullptr, &o->pose[(size_t)i], &rep);
         else
-            e = vvs_pose_estimate(&P->cam, T.pts.data(), (int32_t)T.pts.size(), nullptr, &o->pose[(size_t)i], &rep,
-                                  nullptr);
+            e = vvs_pose_estimate(&P->cam, T.pts.data(), (int32_t)T.pts.size(), nullptr, &o->pose[(size_t)i], nullptr,
+                                  &rep);
         o->ok[(size_t)i] = e == VVS_OK;
         o->iters[(size_t)i] = rep.iterations;
         if (e != VVS_OK)

@@ -153,7 +153,7 @@ static int make_corpus(const char *dir)
         out.width = w;
         out.height = h;
         out.stride = w;
-        if (vvs_render_target(&t, &cam, &P, &o, &out, rwork, VVS_RENDER_WORK_LEN(320), NULL, 0) != VVS_OK)
+        if (vvs_render_target(&t, &cam, &P, &o, rwork, VVS_RENDER_WORK_LEN(320), &out, NULL, 0) != VVS_OK)
             return 1;
         memset(buf, 0, HDR);
         buf[0] = (uint8_t)(w & 255);

@@ -309,16 +309,16 @@ static vvs_err run_one(const uint8_t *data, size_t size)
             e = vvs_pose_solve(pc, pp, n, po, ppose, pr);
             break;
         case E_POSE_ESTIMATE:
-            e = vvs_pose_estimate(pc, pp, n, po, ppose, pr, (mode & M_NULL_AMB) ? NULL : &amb);
+            e = vvs_pose_estimate(pc, pp, n, po, ppose, (mode & M_NULL_AMB) ? NULL : &amb, pr);
             break;
         case E_CALIB_SINGLE:
             e = vvs_calib_single(pc, pp, n, po, ppose, pr);
             break;
         case E_CALIB_SOLVE:
-            e = vvs_calib_solve(pc, pv, nv, ppose, po, h[9] == 255 ? NULL : work, work_len, pr, pvr);
+            e = vvs_calib_solve(pc, pv, nv, po, h[9] == 255 ? NULL : work, work_len, ppose, pr, pvr);
             break;
         default:
-            e = vvs_calibrate(pc, pv, nv, ppose, po, h[9] == 255 ? NULL : work, work_len, pr, pvr);
+            e = vvs_calibrate(pc, pv, nv, po, h[9] == 255 ? NULL : work, work_len, ppose, pr, pvr);
             break;
         }
     }

@@ -85,7 +85,7 @@ static void test_truth_per_model(void **state)
         est.width = 640;
         est.height = 480;
         {
-            vvs_err e = vvs_calibrate(&est, g_views, NV, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, vr);
+            vvs_err e = vvs_calibrate(&est, g_views, NV, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, vr);
             if (e != VVS_OK)
                 fail_msg("model %s: %s (termination %d, cond %.3g, rms %.3g)", vvs_model_name(truth.model),
                          vvs_strerror(e), (int)rep.termination, (double)rep.cond, (double)rep.err.rms_px);
@@ -125,7 +125,7 @@ static void test_noisy_brown(void **state)
     est.height = 480;
     memset(&o, 0, sizeof o);
     o.fix = 1u << VVS_P_K3; /* brown:k1k2p1p2 */
-    assert_int_equal(vvs_calibrate(&est, g_views, NV, poses, &o, g_work, VVS_CALIB_WORK_LEN(NV), &rep, vr), VVS_OK);
+    assert_int_equal(vvs_calibrate(&est, g_views, NV, &o, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, vr), VVS_OK);
     assert_true(est.p[VVS_P_K3] == VVS_R(0.0));
     for (i = 0; i < 8; i++) {
         double err = fabs((double)est.p[i] - (double)truth.p[i]);
@@ -156,7 +156,7 @@ static void test_solve_from_init(void **state)
     /* Zhang's closed form, distortion ignored: within a few percent */
     assert_true(tu_rel((double)est.p[VVS_P_PX], (double)truth.p[VVS_P_PX], 1.0) < 0.05);
     assert_true(fabs((double)est.p[VVS_P_U0] - (double)truth.p[VVS_P_U0]) < 30.0);
-    assert_int_equal(vvs_calib_solve(&est, g_views, 6, poses, NULL, g_work, VVS_CALIB_WORK_LEN(6), &rep, NULL), VVS_OK);
+    assert_int_equal(vvs_calib_solve(&est, g_views, 6, NULL, g_work, VVS_CALIB_WORK_LEN(6), poses, &rep, NULL), VVS_OK);
     expect_camera(&est, &truth, TRUTH_REL_K, TRUTH_PX);
 }
 
@@ -180,13 +180,13 @@ static void test_workspace_bounds(void **state)
     memcpy(before, poses, sizeof poses);
     keep = est;
     /* too small by one real: refused, outputs untouched */
-    assert_int_equal(vvs_calibrate(&est, g_views, 4, poses, NULL, w, len - 1, &rep, NULL), VVS_ERR_CAPACITY);
+    assert_int_equal(vvs_calibrate(&est, g_views, 4, NULL, w, len - 1, poses, &rep, NULL), VVS_ERR_CAPACITY);
     assert_memory_equal(&est, &keep, sizeof est);
     assert_memory_equal(poses, before, sizeof poses);
     /* exactly the documented size works and stays inside it */
     tu_canary_fill(raw, guard);
     tu_canary_fill((unsigned char *)(w + len), guard);
-    assert_int_equal(vvs_calibrate(&est, g_views, 4, poses, NULL, w, len, &rep, NULL), VVS_OK);
+    assert_int_equal(vvs_calibrate(&est, g_views, 4, NULL, w, len, poses, &rep, NULL), VVS_OK);
     assert_true(tu_canary_ok(raw, guard));
     assert_true(tu_canary_ok((unsigned char *)(w + len), guard));
 }
@@ -215,28 +215,28 @@ static void test_errors(void **state)
         assert_memory_equal(&est, &keep, sizeof est);          \
         assert_memory_equal(poses, before, sizeof poses);      \
     } while (0)
-    EXPECT(vvs_calibrate(&est, g_views, 0, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_TOO_FEW_POINTS);
-    EXPECT(vvs_calibrate(&est, g_views, VVS_MAX_VIEWS + 1, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_CAPACITY);
-    EXPECT(vvs_calibrate(&est, NULL, 4, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_INVALID);
+    EXPECT(vvs_calibrate(&est, g_views, 0, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_TOO_FEW_POINTS);
+    EXPECT(vvs_calibrate(&est, g_views, VVS_MAX_VIEWS + 1, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_CAPACITY);
+    EXPECT(vvs_calibrate(&est, NULL, 4, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_INVALID);
     memcpy(bad, g_views, sizeof bad);
     memcpy(copy, g_pts[2], sizeof copy);
     copy[10].img.y = (vvs_real)NAN;
     bad[2].pts = copy;
-    EXPECT(vvs_calibrate(&est, bad, 4, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_NONFINITE);
+    EXPECT(vvs_calibrate(&est, bad, 4, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_NONFINITE);
     bad[2].pts = g_pts[2];
     bad[2].n = 3;
-    EXPECT(vvs_calibrate(&est, bad, 4, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_TOO_FEW_POINTS);
+    EXPECT(vvs_calibrate(&est, bad, 4, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_TOO_FEW_POINTS);
     /* one planar view cannot give the full model */
-    EXPECT(vvs_calibrate(&est, g_views, 1, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_DEGENERATE);
+    EXPECT(vvs_calibrate(&est, g_views, 1, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_DEGENERATE);
     /* unknown image size: no principal point fallback */
     est.width = 0;
     keep = est;
-    EXPECT(vvs_calibrate(&est, g_views, 4, poses, NULL, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_INVALID);
+    EXPECT(vvs_calibrate(&est, g_views, 4, NULL, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_INVALID);
     est.width = 640;
     keep = est;
     memset(&o, 0, sizeof o);
     o.fix = 1u << 12;
-    EXPECT(vvs_calibrate(&est, g_views, 4, poses, &o, g_work, VVS_CALIB_WORK_LEN(NV), &rep, NULL), VVS_ERR_INVALID);
+    EXPECT(vvs_calibrate(&est, g_views, 4, &o, g_work, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL), VVS_ERR_INVALID);
     /* calib_solve from a guess behind the camera */
     {
         vvs_camera c = truth, kc = truth;
@@ -247,7 +247,7 @@ static void test_errors(void **state)
             p[v].t.z = -p[v].t.z;
         }
         memcpy(kp, p, sizeof p);
-        assert_int_equal(vvs_calib_solve(&c, g_views, 4, p, NULL, g_work, VVS_CALIB_WORK_LEN(4), &rep, NULL), VVS_ERR_BEHIND_CAMERA);
+        assert_int_equal(vvs_calib_solve(&c, g_views, 4, NULL, g_work, VVS_CALIB_WORK_LEN(4), p, &rep, NULL), VVS_ERR_BEHIND_CAMERA);
         assert_memory_equal(&c, &kc, sizeof c);
         assert_memory_equal(p, kp, sizeof p);
     }

@@ -497,11 +497,11 @@ static vvs_err run_row(const row *r, size_t idx)
         dirty_stack(); /* an uninitialised local the entry copies out shows as SENT */
         switch (en) {
         case PS: e = vvs_pose_solve(cc, pts, g_n[0], o, pose, rp); break;
-        case PE: e = vvs_pose_estimate(cc, pts, g_n[0], o, pose, rp, &g_out.amb); break;
+        case PE: e = vvs_pose_estimate(cc, pts, g_n[0], o, pose, &g_out.amb, rp); break;
         case PI: e = vvs_pose_init(cc, pts, g_n[0], pose, &g_out.alt, &g_out.planar); break;
         case CS: e = vvs_calib_single(cio, pts, g_n[0], o, pose, rp); break;
-        case CV: e = vvs_calib_solve(cio, views, nv, pose, o, work, g_work_len, rp, g_vrep); break;
-        case CA: e = vvs_calibrate(cio, views, nv, pose, o, work, g_work_len, rp, g_vrep); break;
+        case CV: e = vvs_calib_solve(cio, views, nv, o, work, g_work_len, pose, rp, g_vrep); break;
+        case CA: e = vvs_calibrate(cio, views, nv, o, work, g_work_len, pose, rp, g_vrep); break;
         default: e = vvs_calib_init(cio, views, nv, pose); break;
         }
     }

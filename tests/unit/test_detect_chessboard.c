@@ -117,7 +117,7 @@ static int render(const view *v)
     out.width = W;
     out.height = H;
     out.stride = W;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, MAXR * MAXC),
                      VVS_OK);
     for (k = 0; k < 4; k++) {
@@ -520,7 +520,7 @@ static void test_wrong_partial_occluded(void **state)
     o.blur_sigma = VVS_R(0.7);
     o.offset = VVS_R(30.0);
     o.gain = VVS_R(180.0);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 54),
                      VVS_OK);
     assert_true((double)g_truth[8].img.x > W && (double)g_truth[53].img.x > W);
@@ -528,7 +528,7 @@ static void test_wrong_partial_occluded(void **state)
     expect_not_found("board partly out of frame", 6, 9);
     /* occluder over one corner of the board */
     P.t.x -= VVS_R(0.15);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 54),
                      VVS_OK);
     {
@@ -540,7 +540,7 @@ static void test_wrong_partial_occluded(void **state)
     o.occluder[2] = (int32_t)g_truth[53].img.x + 40;
     o.occluder[3] = (int32_t)g_truth[53].img.y + 40;
     o.occluder_grey = VVS_R(90.0);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 54),
                      VVS_OK);
     expect_not_found("occluded corner", 6, 9);
@@ -677,7 +677,7 @@ static void test_end_to_end_calibration(void **state)
         /* move the board about the frame so that the views cover it */
         P.t.x += (vvs_real)(0.085 * ((v % 3) - 1));
         P.t.y += (vvs_real)(0.06 * (((v / 3) % 3) - 1));
-        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                            g_truth, 54),
                          VVS_OK);
         assert_int_equal(vvs_detect_chessboard(&im, sizeof g_img, &t, NULL, dwork(), dwork_len(6, 9),
@@ -690,7 +690,7 @@ static void test_end_to_end_calibration(void **state)
     est.model = VVS_MODEL_BROWN;
     est.width = W;
     est.height = H;
-    assert_int_equal(vvs_calibrate(&est, views, NV, poses, NULL, cwork, VVS_CALIB_WORK_LEN(NV), &rep, NULL),
+    assert_int_equal(vvs_calibrate(&est, views, NV, NULL, cwork, VVS_CALIB_WORK_LEN(NV), poses, &rep, NULL),
                      VVS_OK);
     for (i = 0; i <= 16; i++)
         for (j = 0; j <= 12; j++) {

@@ -157,7 +157,7 @@ static int render(const view *v)
     out.width = W;
     out.height = H;
     out.stride = W;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, MAXN),
                      VVS_OK);
     assert_int_equal(vvs_target_radius(&t, &rad), VVS_OK);
@@ -454,7 +454,7 @@ static void test_no_false_positives(void **state)
         o.blur_sigma = VVS_R(0.7);
         tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
         synth_look_at(&c, 0.5, 20.0, 0.0, 10.0, &P);
-        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W), NULL, 0),
+        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out, NULL, 0),
                          VVS_OK);
         expect_not_found("chessboard", VVS_TARGET_CIRCLES, 6, 9);
         expect_not_found("chessboard", VVS_TARGET_ACIRCLES, 6, 4);

@@ -130,7 +130,7 @@ static vvs_err c_pose_estimate(const ctx *c, uint64_t *h)
     memset(&p, c->pattern, sizeof p);
     memset(&r, c->pattern, sizeof r);
     memset(&amb, c->pattern, sizeof amb);
-    e = vvs_pose_estimate(&g_cam_brown, g_board, 54, NULL, &p, &r, &amb);
+    e = vvs_pose_estimate(&g_cam_brown, g_board, 54, NULL, &p, &amb, &r);
     h_int(h, e);
     h_pose(h, &p);
     h_report(h, &r);
@@ -175,7 +175,7 @@ static vvs_err c_calibrate(const ctx *c, uint64_t *h)
     memset(poses, c->pattern, sizeof poses);
     memset(&r, c->pattern, sizeof r);
     memset(vr, c->pattern, sizeof vr);
-    e = vvs_calibrate(&cam, g_views, NV, poses, &o, work, VVS_CALIB_WORK_LEN(NV), &r, vr);
+    e = vvs_calibrate(&cam, g_views, NV, &o, work, VVS_CALIB_WORK_LEN(NV), poses, &r, vr);
     h_int(h, e);
     h_camera(h, &cam);
     h_report(h, &r);
@@ -217,7 +217,7 @@ static vvs_err c_detect(const ctx *c, uint64_t *h)
     out.width = W;
     out.height = H;
     out.stride = W;
-    e = vvs_render_target(&g_target, &cam, &g_board_pose, &o, &out, rwork, VVS_RENDER_WORK_LEN(W), NULL, 0);
+    e = vvs_render_target(&g_target, &cam, &g_board_pose, &o, rwork, VVS_RENDER_WORK_LEN(W), &out, NULL, 0);
     h_int(h, e);
     fnv(h, img, sizeof img);
     im.data = img;
@@ -247,7 +247,7 @@ static vvs_err c_detect(const ctx *c, uint64_t *h)
     memset(&p, c->pattern, sizeof p);
     memset(&r, c->pattern, sizeof r);
     if (e == VVS_OK)
-        e = vvs_pose_estimate(&cam, pts, ROWS * COLS, NULL, &p, &r, NULL);
+        e = vvs_pose_estimate(&cam, pts, ROWS * COLS, NULL, &p, NULL, &r);
     h_int(h, e);
     h_pose(h, &p);
     h_report(h, &r);

@@ -370,8 +370,8 @@ static vvs_err render_board(void *user, uint32_t seq, uint64_t t_ns, const vvs_i
     vvs_pose cMo;
     (void)t_ns;
     board_pose(seq, &cMo);
-    return vvs_render_target(&b->target, &b->cam, &cMo, NULL, &o, b->work,
-                             sizeof b->work / sizeof b->work[0], NULL, 0);
+    return vvs_render_target(&b->target, &b->cam, &cMo, NULL, b->work, sizeof b->work / sizeof b->work[0],
+                             &o, NULL, 0);
 }
 
 static void test_renderer_source(void **st)
@@ -395,8 +395,8 @@ static void test_renderer_source(void **st)
     for (i = 0; i < 3; i++) {
         acquire_ok(&fr, 0, i);
         board_pose(i, &cMo);
-        assert_int_equal(vvs_render_target(&board.target, &board.cam, &cMo, NULL, &d, board.work,
-                                           sizeof board.work / sizeof board.work[0], NULL, 0),
+        assert_int_equal(vvs_render_target(&board.target, &board.cam, &cMo, NULL, board.work, sizeof board.work / sizeof board.work[0],
+                                           &d, NULL, 0),
                          VVS_OK);
         assert_memory_equal(fr.image.data, direct, W * H);
         assert_int_equal(vvs_capture_release(&cap, &fr), VVS_OK);

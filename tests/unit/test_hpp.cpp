@@ -212,7 +212,7 @@ void test_estimate_pose(void **state) {
     vvs_pose p;
     vvs_report rep;
     vvs_real amb = 0;
-    assert_int_equal(vvs_pose_estimate(&cam, d.pts.data(), (int32_t)d.pts.size(), nullptr, &p, &rep, &amb), VVS_OK);
+    assert_int_equal(vvs_pose_estimate(&cam, d.pts.data(), (int32_t)d.pts.size(), nullptr, &p, &amb, &rep), VVS_OK);
     assert_true(same_pose(r.cMo, p));
     assert_true(r.ambiguity == (double)amb);
     assert_true((r.cMo.translation() - vvs::toIsometry(d.truth).translation()).norm() < 2e-3);
@@ -300,7 +300,7 @@ void test_calibrate_multi(void **state) {
     vvs_pose p[NV];
     vvs_report rep;
     vvs_view_report vrep[NV];
-    assert_int_equal(vvs_calibrate(&c, m.views.data(), NV, p, &o, work, VVS_CALIB_WORK_LEN(NV), &rep, vrep), VVS_OK);
+    assert_int_equal(vvs_calibrate(&c, m.views.data(), NV, &o, work, VVS_CALIB_WORK_LEN(NV), p, &rep, vrep), VVS_OK);
     assert_memory_equal(&r.camera, &c, sizeof c);
     for (int v = 0; v < NV; v++) {
         assert_true(same_pose(r.cMo[(size_t)v], p[v]));
@@ -321,7 +321,7 @@ void test_calibrate_multi(void **state) {
     assert_true(s.ok());
     c = guess;
     for (int v = 0; v < NV; v++) p[v] = vvs::toPose(pg[(size_t)v]);
-    assert_int_equal(vvs_calib_solve(&c, m.views.data(), NV, p, &o, work, VVS_CALIB_WORK_LEN(NV), &rep, vrep), VVS_OK);
+    assert_int_equal(vvs_calib_solve(&c, m.views.data(), NV, &o, work, VVS_CALIB_WORK_LEN(NV), p, &rep, vrep), VVS_OK);
     assert_memory_equal(&s.camera, &c, sizeof c);
     for (int v = 0; v < NV; v++) assert_true(same_pose(s.cMo[(size_t)v], p[v]));
     assert_true(same_report(s.report, rep));
@@ -393,7 +393,7 @@ void test_reproj_stats(void **state) {
     assert_int_equal(e, VVS_OK);
     assert_int_equal(st.n, (int32_t)d.obj.size());
     vvs_err_stats cst;
-    assert_int_equal(vvs_reproj_stats(&cam, &d.truth, d.pts.data(), (int32_t)d.pts.size(), &cst), VVS_OK);
+    assert_int_equal(vvs_reproj_stats(&cam, d.pts.data(), (int32_t)d.pts.size(), &d.truth, &cst), VVS_OK);
     assert_true(st.rms_px == cst.rms_px && st.max_px == cst.max_px);
     assert_true((double)st.rms_px > 0.5 * NOISE_PX && (double)st.rms_px < 3 * NOISE_PX);
     vvs::Points2 shorter(d.img.begin(), d.img.end() - 1);

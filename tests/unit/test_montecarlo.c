@@ -332,7 +332,7 @@ static void test_mc_calib_multi(void **state)
             est[v] = truth[v];
             add_noise(pts[v], (const double(*)[2])exact[v], views[v].n, &rng);
         }
-        if (vvs_calib_solve(&c, views, MC_NV, est, &opts, g_work, VVS_CALIB_WORK_LEN(MC_NV), &rep, vrep) !=
+        if (vvs_calib_solve(&c, views, MC_NV, &opts, g_work, VVS_CALIB_WORK_LEN(MC_NV), est, &rep, vrep) !=
             VVS_OK) {
             fails++;
             continue;

@@ -90,7 +90,7 @@ static void test_estimate_no_guess(void **state)
         /* planar board, tilts 0-60 deg, with a little noise */
         for (k = 0; k < 7; k++) {
             n = tu_board_view(&cam, 0.5, 10.0 * k, 47.0 * k, 33.0 * k, 0.1, &rng, pts, &truth);
-            assert_int_equal(vvs_pose_estimate(&cam, pts, n, NULL, &p, &rep, &amb), VVS_OK);
+            assert_int_equal(vvs_pose_estimate(&cam, pts, n, NULL, &p, &amb, &rep), VVS_OK);
             expect_pose(&p, &truth, 5e-3, 5e-3);
             assert_true(amb >= VVS_R(0.0) && amb <= VVS_R(1.0));
         }
@@ -101,7 +101,7 @@ static void test_estimate_no_guess(void **state)
             vvs_pose look;
             synth_look_at(&c, 0.6, 20.0 + 5.0 * k, 225.0 + 10.0 * k, 10.0 * k, &look);
             assert_int_equal(synth_observe(&cam, &look, rig, n, 0.1, &rng, rp), VVS_OK);
-            assert_int_equal(vvs_pose_estimate(&cam, rp, n, NULL, &p, &rep, &amb), VVS_OK);
+            assert_int_equal(vvs_pose_estimate(&cam, rp, n, NULL, &p, &amb, &rep), VVS_OK);
             expect_pose(&p, &look, 2e-3, 2e-3);
             assert_true(amb == VVS_R(0.0));
         }
@@ -133,7 +133,7 @@ static void test_estimate_few_points_3d(void **state)
         for (m = 4; m <= 5; m++) {
             vvs_real ang, dist;
             assert_int_equal(synth_observe(&cam, &truth, sub, m, 0.5, &rng, pts), VVS_OK);
-            assert_int_equal(vvs_pose_estimate(&cam, pts, m, NULL, &p, &rep, &amb), VVS_OK);
+            assert_int_equal(vvs_pose_estimate(&cam, pts, m, NULL, &p, &amb, &rep), VVS_OK);
             vvs_pose_distance(&p, &truth, &ang, &dist);
             total++;
             if (ang < VVS_R(0.17) && dist < VVS_R(0.1))
@@ -283,7 +283,7 @@ static void test_errors_leave_outputs(void **state)
     for (i = 0; i < 9; i++)
         bad[i] = pts[i];
     EXPECT_ERR(vvs_pose_solve(&cam, bad, 9, NULL, &p, &rep), VVS_ERR_DEGENERATE);
-    EXPECT_ERR(vvs_pose_estimate(&cam, bad, 9, NULL, &p, &rep, NULL), VVS_ERR_DEGENERATE);
+    EXPECT_ERR(vvs_pose_estimate(&cam, bad, 9, NULL, &p, NULL, &rep), VVS_ERR_DEGENERATE);
     /* duplicate points: all the same */
     for (i = 0; i < 9; i++)
         bad[i] = pts[0];
@@ -360,7 +360,7 @@ static void test_edge_on_view(void **state)
     for (i = 0; i < n; i++) /* all observations on the line v = 2 u + 5 */
         pts[i].img.y = VVS_R(2.0) * pts[i].img.x + VVS_R(5.0);
     p = truth;
-    e = vvs_pose_estimate(&cam, pts, n, NULL, &p, &rep, NULL);
+    e = vvs_pose_estimate(&cam, pts, n, NULL, &p, NULL, &rep);
     assert_int_equal(e, VVS_ERR_DEGENERATE);
     e = vvs_pose_solve(&cam, pts, n, NULL, &p, &rep);
     assert_int_equal(e, VVS_ERR_DEGENERATE);
@@ -392,7 +392,7 @@ static void test_report_and_determinism(void **state)
     memcpy(&r2, rg, sizeof r2);
     assert_memory_equal(&p1, &p2, sizeof p1); /* bit-identical */
     assert_memory_equal(&r1, &r2, sizeof r1);
-    assert_int_equal(vvs_reproj_stats(&cam, &p1, pts, n, &st), VVS_OK);
+    assert_int_equal(vvs_reproj_stats(&cam, pts, n, &p1, &st), VVS_OK);
     assert_true(fabs((double)st.rms_px - (double)r1.err.rms_px) < 1e-5);
     assert_true(fabs((double)st.max_px - (double)r1.err.max_px) < 1e-5);
     assert_true(r1.err.mean_px <= r1.err.rms_px && r1.err.rms_px <= r1.err.max_px);

@@ -1061,8 +1061,8 @@ Run run_multi_solver(bool calibrate, const vvs_camera &c0, const std::vector<vvs
     std::memset(vrep.data(), 0xA5, vrep.size() * sizeof(vvs_view_report));
     vvs_view_report guard;
     std::memset(&guard, 0xA5, sizeof guard);
-    r.err = calibrate ? vvs_calibrate(&vc, views.data(), nv, vp.data(), &o, work.data(), work.len, &r.rep, &vrep[1])
-                      : vvs_calib_solve(&vc, views.data(), nv, vp.data(), &o, work.data(), work.len, &r.rep, &vrep[1]);
+    r.err = calibrate ? vvs_calibrate(&vc, views.data(), nv, &o, work.data(), work.len, vp.data(), &r.rep, &vrep[1])
+                      : vvs_calib_solve(&vc, views.data(), nv, &o, work.data(), work.len, vp.data(), &r.rep, &vrep[1]);
     r.guards_ok = work.intact() && std::memcmp(&vrep[0], &guard, sizeof guard) == 0 &&
                   std::memcmp(&vrep[(size_t)nv + 1], &guard, sizeof guard) == 0;
     r.sol.cam = from_vvs(vc);

@@ -115,8 +115,8 @@ static void test_truth_all_models(void **state)
                 c.y = VVS_R(0.06);
                 c.z = VVS_R(0.0);
                 synth_look_at(&c, 0.45 + 0.05 * v, 15.0 * v, 40.0 * v, 25.0 * v + 5.0, &P);
-                assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work,
-                                                   VVS_RENDER_WORK_LEN(W), g_truth, VVS_MAX_POINTS),
+                assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W),
+                                                   &out, g_truth, VVS_MAX_POINTS),
                                  VVS_OK);
                 for (k = 0; k < t.rows * t.cols; k++) {
                     vvs_vec3 X;
@@ -160,7 +160,7 @@ static void render_fronto(double shift, const vvs_render_opts *o, int32_t stride
     assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(500.0), VVS_R(500.0),
                                      VVS_R(320.0), VVS_R(240.0)),
                      VVS_OK);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, o, &out, g_work, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, o, g_work, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 54),
                      VVS_OK);
 }
@@ -215,7 +215,7 @@ static void test_disc_area(void **state)
         o.background = VVS_R(1.0);
         vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(500.0), VVS_R(500.0), VVS_R(320.0),
                         VVS_R(240.0));
-        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W),
+        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out,
                                            g_truth, 20),
                          VVS_OK);
         for (y = 0; y < H; y++)
@@ -269,7 +269,7 @@ static void render_background(double light_u, double noise, uint64_t seed)
     o.light_u = (vvs_real)light_u;
     o.seed = seed;
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W), NULL, 0),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out, NULL, 0),
                      VVS_OK);
 }
 
@@ -325,7 +325,7 @@ static void test_occluder_and_back(void **state)
     o.occluder_grey = VVS_R(7.0);
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
     synth_look_at(&c, 0.5, 0.0, 0.0, 0.0, &P);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W), NULL, 0),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out, NULL, 0),
                      VVS_OK);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
@@ -342,7 +342,7 @@ static void test_occluder_and_back(void **state)
     P.R.m[0][0] = VVS_R(-1.0);
     P.R.m[2][2] = VVS_R(-1.0);
     o.occluder[2] = 0;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W), NULL, 0),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out, NULL, 0),
                      VVS_OK);
     lo = 255;
     for (y = 0; y < H; y++)
@@ -375,7 +375,7 @@ static void test_canaries(void **state)
         tu_canary_fill(g_img, sizeof g_img);
         tu_canary_fill((unsigned char *)(g_work + VVS_RENDER_WORK_LEN(W)), PAD * sizeof(vvs_real));
         tu_canary_fill((unsigned char *)&g_truth[54], 4 * sizeof(vvs_point));
-        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, VVS_RENDER_WORK_LEN(W),
+        assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out,
                                            g_truth, 54),
                          VVS_OK);
         assert_true(tu_canary_ok((unsigned char *)(g_work + VVS_RENDER_WORK_LEN(W)),
@@ -400,51 +400,51 @@ static void test_errors(void **state)
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
     synth_look_at(&c, 0.5, 10.0, 0.0, 0.0, &P);
     tu_canary_fill(g_img, sizeof g_img);
-    assert_int_equal(vvs_render_target(NULL, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
-    assert_int_equal(vvs_render_target(&t, NULL, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
-    assert_int_equal(vvs_render_target(&t, &cam, NULL, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, NULL, g_work, wl, NULL, 0), VVS_ERR_INVALID);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, NULL, wl, NULL, 0), VVS_ERR_CAPACITY);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, 10, NULL, 0), VVS_ERR_CAPACITY);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, g_truth, 53), VVS_ERR_CAPACITY);
+    assert_int_equal(vvs_render_target(NULL, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, NULL, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, NULL, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, NULL, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, NULL, wl, &out, NULL, 0), VVS_ERR_CAPACITY);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, 10, &out, NULL, 0), VVS_ERR_CAPACITY);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, g_truth, 53), VVS_ERR_CAPACITY);
     bad = t;
     bad.rows = 1;
-    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     bad = t;
     bad.spacing = VVS_R(0.0);
-    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     bad = t;
     bad.type = VVS_TARGET_CIRCLES;
     bad.radius = VVS_R(0.02); /* discs would overlap */
-    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&bad, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     o.supersample = 17;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     o.supersample = 0;
     o.blur_sigma = VVS_R(-1.0);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     o.blur_sigma = (vvs_real)(VVS_RENDER_MAX_BLUR_RADIUS / 3.0 + 0.1);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_CAPACITY);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_CAPACITY);
     o.blur_sigma = VVS_R(0.0);
     o.ink = VVS_R(1.0);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     o.ink = VVS_R(0.0);
     o.noise_sigma = (vvs_real)NAN;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     o.noise_sigma = VVS_R(0.0);
     o2 = out;
     o2.stride = W - 1;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &o2, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &o2, NULL, 0), VVS_ERR_INVALID);
     o2 = out;
     o2.width = 0;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &o2, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &o2, NULL, 0), VVS_ERR_INVALID);
     cam.p[VVS_P_PX] = VVS_R(-1.0);
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, NULL, 0), VVS_ERR_INVALID);
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, NULL, 0), VVS_ERR_INVALID);
     tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
     P.t.z = VVS_R(-1.0); /* the board behind the camera */
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, g_truth, 54),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, g_truth, 54),
                      VVS_ERR_BEHIND_CAMERA);
     P.t.x = (vvs_real)INFINITY;
-    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, &out, g_work, wl, g_truth, 54),
+    assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, wl, &out, g_truth, 54),
                      VVS_ERR_NONFINITE);
     assert_true(tu_canary_ok(g_img, sizeof g_img)); /* never touched on error */
 }

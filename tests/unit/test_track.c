@@ -78,7 +78,7 @@ static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_po
     out.width = W;
     out.height = H;
     out.stride = W;
-    assert_int_equal(vvs_render_target(t, cam, P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(t, cam, P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 72),
                      VVS_OK);
 }

@@ -103,7 +103,7 @@ std::vector<Frame> make_frames(int nmax, int stride)
             o.background = (vvs_real)0.35;
             o.seed = (uint64_t)(100 * it + ir);
             vvs_image_mut m{f.img.data(), W, H, W};
-            if (vvs_render_target(&t, &cam, &P, &o, &m, rwork, VVS_RENDER_WORK_LEN(W), f.truth.data(),
+            if (vvs_render_target(&t, &cam, &P, &o, rwork, VVS_RENDER_WORK_LEN(W), &m, f.truth.data(),
                                   ROWS * COLS) != VVS_OK) {
                 std::fprintf(stderr, "render failed\n");
                 std::exit(1);
