@@ -43,6 +43,7 @@ check-stage-noheap:
 	+$(check_make) lib VVS_REAL=double
 	+$(check_make) lib VVS_REAL=float
 	sh tests/check_noheap.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
+	sh tests/make/test_abi.sh build/gcc-double/libvvs.a build/gcc-float/libvvs.a
 check-stage-ports-headers:
 	+$(check_make) ports-headers
 check-stage-fuzz-replay:

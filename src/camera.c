@@ -26,19 +26,57 @@ const char *vvs_param_name(vvs_model model, int32_t i)
     return param_names[model][i];
 }
 
-vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, vvs_real px, vvs_real py, vvs_real u0,
-                        vvs_real v0)
+vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, int32_t width, int32_t height,
+                        vvs_real px, vvs_real py, vvs_real u0, vvs_real v0)
 {
     vvs_camera c;
     vvs_err e;
-    if (!cam)
+    if (!cam || width <= 0 || height <= 0)
         return VVS_ERR_INVALID;
     memset(&c, 0, sizeof c);
     c.model = model;
+    c.width = width;
+    c.height = height;
     c.p[VVS_P_PX] = px;
     c.p[VVS_P_PY] = py;
     c.p[VVS_P_U0] = u0;
     c.p[VVS_P_V0] = v0;
+    e = vvs_camera_check(&c);
+    if (e != VVS_OK)
+        return e;
+    *cam = c;
+    return VVS_OK;
+}
+
+/* index into p[] of id for cam's model, -1 if cam's model has no such parameter */
+static int32_t param_index(const vvs_camera *cam, vvs_param_id id)
+{
+    uint32_t u = (uint32_t)id, models = u >> 4;
+    int32_t i = (int32_t)(u & 0xFu);
+    if (!cam || !model_ok(cam->model) || models > (uint32_t)VVS__PM_ALL ||
+        ((models >> (uint32_t)cam->model) & 1u) == 0 || i >= model_nparams[cam->model])
+        return -1;
+    return i;
+}
+
+vvs_err vvs_camera_param(const vvs_camera *cam, vvs_param_id id, vvs_real *value)
+{
+    int32_t i = param_index(cam, id);
+    if (i < 0 || !value)
+        return VVS_ERR_INVALID;
+    *value = cam->p[i];
+    return VVS_OK;
+}
+
+vvs_err vvs_camera_set_param(vvs_camera *cam, vvs_param_id id, vvs_real value)
+{
+    vvs_camera c;
+    vvs_err e;
+    int32_t i = param_index(cam, id);
+    if (i < 0)
+        return VVS_ERR_INVALID;
+    c = *cam;
+    c.p[i] = value;
     e = vvs_camera_check(&c);
     if (e != VVS_OK)
         return e;

@@ -3,8 +3,11 @@
 #include <string.h>
 #include "vvs/detect.h"
 #include "detect_internal.h"
+#include "static_assert.h"
 
 typedef vvs__cb_cand cand;
+/* VVS_CHESSBOARD_WORK_LEN counts VVS__CB_CAND_BYTES per candidate */
+VVS__STATIC_ASSERT(sizeof(cand) <= VVS__CB_CAND_BYTES, cb_cand_fits_work_len);
 
 #define RESP_R 4         /* ChESS ring radius, pixels */
 #define NMS_R 3          /* non-maximum suppression half window */

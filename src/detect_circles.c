@@ -3,9 +3,13 @@
 #include <string.h>
 #include "vvs/detect.h"
 #include "detect_internal.h"
+#include "static_assert.h"
 
 typedef vvs__blob_acc acc;
 typedef vvs__blob blob;
+/* VVS_CIRCLES_WORK_LEN counts these sizes per label and per blob */
+VVS__STATIC_ASSERT(sizeof(acc) <= VVS__BLOB_ACC_BYTES, blob_acc_fits_work_len);
+VVS__STATIC_ASSERT(sizeof(blob) <= VVS__BLOB_BYTES, blob_fits_work_len);
 
 typedef struct run {
     int32_t x0, x1, lab;

@@ -92,4 +92,34 @@ static inline vvs_real dm_bilinear(const dm_view *v, vvs_real x, vvs_real y)
     return top + ay * (bot - top);
 }
 
+/* An X-corner candidate of the chessboard detector.  Its size is bounded by
+ * VVS__CB_CAND_BYTES (vvs/detect.h): change both together. */
+typedef struct vvs__cb_cand {
+    vvs_real x, y;       /* pixels */
+    vvs_real sx, sy;     /* pixels, refined */
+    vvs_real dir[4][2];  /* unit half-line directions, by increasing angle */
+    vvs_real lo, hi;     /* mean dark / bright grey level on the ring */
+    int32_t resp;        /* ChESS response */
+    int32_t pol;         /* +1: sector from dir 0 to dir 1 is bright; -1 dark */
+    int32_t link[4];     /* neighbour along dir k, -1 if none */
+    int32_t back[4];     /* the neighbour's half-line pointing back */
+    vvs_real l2[4];      /* squared distance to it, pixels^2 */
+    int32_t gi, gj;      /* lattice coordinates in the component */
+    int32_t off, comp;   /* lattice rotation of dir 0, component id */
+} vvs__cb_cand;
+
+/* A dark region being labelled, and a kept disc, of the circle-grid
+ * detector; sizes bounded by VVS__BLOB_ACC_BYTES and VVS__BLOB_BYTES. */
+typedef struct vvs__blob_acc {
+    int64_t sx, sy, sxx, sxy, syy;         /* moments, pixels */
+    int32_t parent, area, x0, x1, y0, y1;  /* union-find, pixels, bbox */
+    int32_t last, border;                  /* last row seen, touches frame edge */
+} vvs__blob_acc;
+typedef struct vvs__blob {
+    vvs_real x, y;      /* refined centre, pixels */
+    vvs_real area;      /* pixels */
+    int32_t a, b, comp; /* lattice coordinates, walk id */
+    vvs_real e[2][2];   /* local lattice vectors, pixels */
+} vvs__blob;
+
 #endif /* VVS_DETECT_INTERNAL_H */

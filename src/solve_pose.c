@@ -5,9 +5,12 @@
 #include "vvs/calib.h"
 #include "solver.h"
 #include "vmath.h"
+#include "static_assert.h"
 
 #define SINGLE_WORK_LEN (2 * (12 + 36 + 6 * VVS_CAM_MAX_PARAMS + 6 + 3) + \
                          2 * (VVS_CAM_MAX_PARAMS * VVS_CAM_MAX_PARAMS + VVS_CAM_MAX_PARAMS))
+/* the engine's need for one view (vvs/calib.h's size without the initial pose) */
+VVS__STATIC_ASSERT(SINGLE_WORK_LEN == VVS_CALIB_WORK_LEN(1) - 12, single_work_len);
 
 static vvs_err check_pose(const vvs_pose *p)
 {

@@ -15,9 +15,19 @@
 #include "vmath.h"
 #include "init.h"
 #include "lm.h"
+#include "static_assert.h"
 
+/* A bank of one view: pose (12), A (36), B (6 nf), gp (6), sums (3) reals;
+ * the shared blocks: C (nf nf), gi (nf). */
 #define BANK_LEN(nf) (12 + 36 + 6 * (nf) + 6 + 3)
 #define SHARED_LEN(nf) ((nf) * (nf) + (nf))
+VVS__STATIC_ASSERT(sizeof(vvs_pose) == 12 * sizeof(vvs_real), pose_is_12_reals);
+VVS__STATIC_ASSERT(sizeof(vvs__sums) == 3 * sizeof(vvs_real), sums_are_3_reals);
+/* the public sizes (vvs/calib.h): two banks per view plus vvs_calibrate's
+ * initial pose, and two banks of shared blocks, at the most intrinsics */
+VVS__STATIC_ASSERT(VVS_CALIB_WORK_PER_VIEW == 2 * BANK_LEN(VVS_CAM_MAX_PARAMS) + 12,
+                   calib_work_per_view);
+VVS__STATIC_ASSERT(VVS_CALIB_WORK_FIXED == 2 * SHARED_LEN(VVS_CAM_MAX_PARAMS), calib_work_fixed);
 
 size_t vvs__engine_work_len(int32_t nv, int32_t nf)
 {

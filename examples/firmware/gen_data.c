@@ -95,11 +95,9 @@ int main(void)
     synth_rng rng;
     int v;
 
-    if (vvs_camera_init(&cam, VVS_MODEL_RADIAL, VVS_R(800.0), VVS_R(801.5), VVS_R(323.25),
+    if (vvs_camera_init(&cam, VVS_MODEL_RADIAL, 640, 480, VVS_R(800.0), VVS_R(801.5), VVS_R(323.25),
                         VVS_R(238.75)) != VVS_OK)
         die("camera");
-    cam.width = 640;
-    cam.height = 480;
     cam.p[VVS_P_KD] = VVS_R(-1.5e-7); /* 1/px^2: Kd r^2 = -0.024 at the corner (r = 400 px), -9.6 px */
     if (synth_board(6, 9, 0.025, obj, NPTS) != NPTS)
         die("board");

@@ -216,11 +216,12 @@ int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_c
         vvs_real k[4];
         memset(cam, 0, sizeof *cam);
         if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
             return -1;
         }
+        cam->width = cam->height = 0; /* unknown: the caller takes it from the points */
     }
     return 0;
 }

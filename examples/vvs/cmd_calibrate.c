@@ -277,11 +277,12 @@ int cmd_calibrate(int argc, char **argv)
     if (intr) {
         vvs_real k[4];
         if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, model, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            vvs_camera_init(&cam, model, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
             goto out;
         }
+        cam.width = cam.height = 0; /* unknown until the points are read */
     }
 
     if (points) {

@@ -130,11 +130,12 @@ int cmd_pose(int argc, char **argv)
     } else {
         vvs_real k[4];
         if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
             goto usage_out;
         }
+        cam.width = cam.height = 0; /* unknown until the points are read */
     }
     if (points) {
         if (cli_load_points(cmd, points, &ps) != 0)

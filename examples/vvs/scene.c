@@ -12,10 +12,8 @@ void scene_truth_camera(const scene_opts *o, vvs_camera *cam)
     vvs_real s = w / VVS_R(640.0); /* the distortion values are for 640 px */
     int32_t i;
     memset(cam, 0, sizeof *cam);
-    vvs_camera_init(cam, o->model, VVS_R(0.94) * w, VVS_R(0.9425) * w, VVS_R(0.5) * w + VVS_R(3.5),
-                    VVS_R(0.5) * h - VVS_R(2.25));
-    cam->width = o->width;
-    cam->height = o->height;
+    vvs_camera_init(cam, o->model, o->width, o->height, VVS_R(0.94) * w, VVS_R(0.9425) * w,
+                    VVS_R(0.5) * w + VVS_R(3.5), VVS_R(0.5) * h - VVS_R(2.25));
     switch (o->model) {
     case VVS_MODEL_BROWN:
         cam->p[VVS_P_K1] = VVS_R(-0.28);

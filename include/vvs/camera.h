@@ -53,7 +53,12 @@ typedef enum vvs_model {
 #define VVS_MODEL_COUNT 4
 #define VVS_CAM_MAX_PARAMS 9
 
-/* Indices into vvs_camera.p */
+/* Indices into vvs_camera.p.  The distortion ones alias across models
+ * (VVS_P_KD == VVS_P_K1 == 4, VVS_P_G1 == VVS_P_K2 ...): cam.p[VVS_P_K1] on
+ * a RADIAL camera reads Kd without a word.  Code that does not know the
+ * model for sure reads and writes through vvs_camera_param /
+ * vvs_camera_set_param and the VVS_PARAM_* ids below, which refuse a
+ * parameter the camera's model does not have. */
 enum vvs_param {
     VVS_P_PX = 0, VVS_P_PY = 1, VVS_P_U0 = 2, VVS_P_V0 = 3,
     VVS_P_KD = 4, /* radial, weng */
@@ -61,9 +66,35 @@ enum vvs_param {
     VVS_P_K1 = 4, VVS_P_K2 = 5, VVS_P_P1 = 6, VVS_P_P2 = 7, VVS_P_K3 = 8 /* brown */
 };
 
+/* Checked parameter ids: the index into p[] (low 4 bits) and the set of
+ * models that have the parameter (bit m above them for vvs_model m).  Not
+ * indices: use them only with the two functions below. */
+#define VVS__PARAM_ID(models, i) (((models) << 4) | (i))
+#define VVS__PM_ALL 0xF
+#define VVS__PM_RW ((1 << VVS_MODEL_RADIAL) | (1 << VVS_MODEL_WENG))
+#define VVS__PM_W (1 << VVS_MODEL_WENG)
+#define VVS__PM_B (1 << VVS_MODEL_BROWN)
+typedef enum vvs_param_id {
+    VVS_PARAM_PX = VVS__PARAM_ID(VVS__PM_ALL, VVS_P_PX),
+    VVS_PARAM_PY = VVS__PARAM_ID(VVS__PM_ALL, VVS_P_PY),
+    VVS_PARAM_U0 = VVS__PARAM_ID(VVS__PM_ALL, VVS_P_U0),
+    VVS_PARAM_V0 = VVS__PARAM_ID(VVS__PM_ALL, VVS_P_V0),
+    VVS_PARAM_KD = VVS__PARAM_ID(VVS__PM_RW, VVS_P_KD), /* radial, weng */
+    VVS_PARAM_G1 = VVS__PARAM_ID(VVS__PM_W, VVS_P_G1),  /* weng */
+    VVS_PARAM_G2 = VVS__PARAM_ID(VVS__PM_W, VVS_P_G2),
+    VVS_PARAM_G3 = VVS__PARAM_ID(VVS__PM_W, VVS_P_G3),
+    VVS_PARAM_G4 = VVS__PARAM_ID(VVS__PM_W, VVS_P_G4),
+    VVS_PARAM_K1 = VVS__PARAM_ID(VVS__PM_B, VVS_P_K1), /* brown */
+    VVS_PARAM_K2 = VVS__PARAM_ID(VVS__PM_B, VVS_P_K2),
+    VVS_PARAM_P1 = VVS__PARAM_ID(VVS__PM_B, VVS_P_P1),
+    VVS_PARAM_P2 = VVS__PARAM_ID(VVS__PM_B, VVS_P_P2),
+    VVS_PARAM_K3 = VVS__PARAM_ID(VVS__PM_B, VVS_P_K3)
+} vvs_param_id;
+
 typedef struct vvs_camera {
     vvs_model model;
-    int32_t width, height;         /* pixels; 0 when unknown (informational) */
+    int32_t width, height;         /* pixels; set by vvs_camera_init, 0 when
+                                      unknown (a camera filled in by hand) */
     vvs_real p[VVS_CAM_MAX_PARAMS]; /* see the theory above; unused tail is 0 */
 } vvs_camera;
 
@@ -74,9 +105,21 @@ const char *vvs_model_name(vvs_model model);
 /* Name of parameter i of a model ("px", "Kd", "k1", ...), "?" if none. */
 const char *vvs_param_name(vvs_model model, int32_t i);
 
-/* A camera of the given model and size, zero distortion. */
-vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, vvs_real px, vvs_real py,
-                        vvs_real u0, vvs_real v0);
+/* A complete camera: model, image size (pixels, > 0), px, py (> 0), u0, v0,
+ * zero distortion (set it with vvs_camera_set_param).  VVS_ERR_INVALID (or
+ * VVS_ERR_NONFINITE) and *cam untouched on a bad argument. */
+vvs_err vvs_camera_init(vvs_camera *cam, vvs_model model, int32_t width, int32_t height,
+                        vvs_real px, vvs_real py, vvs_real u0, vvs_real v0);
+
+/* Parameter id of cam (VVS_PARAM_*) into *value.  VVS_ERR_INVALID, *value
+ * untouched, when cam's model has no such parameter (VVS_PARAM_K1 of a
+ * RADIAL camera) or the id is unknown. */
+vvs_err vvs_camera_param(const vvs_camera *cam, vvs_param_id id, vvs_real *value);
+
+/* Sets parameter id of cam to value: VVS_ERR_INVALID as vvs_camera_param,
+ * and the errors of vvs_camera_check for the camera it would make (*cam is
+ * then untouched). */
+vvs_err vvs_camera_set_param(vvs_camera *cam, vvs_param_id id, vvs_real value);
 
 /* VVS_OK when the model is known, parameters are finite and px, py > 0. */
 vvs_err vvs_camera_check(const vvs_camera *cam);

@@ -63,21 +63,11 @@
 extern "C" {
 #endif
 
-/* ---- internal: visible only so that the workspace size below is an
- * integer constant expression.  Do not use. ---- */
-typedef struct vvs__cb_cand {
-    vvs_real x, y;       /* pixels */
-    vvs_real sx, sy;     /* pixels, refined */
-    vvs_real dir[4][2];  /* unit half-line directions, by increasing angle */
-    vvs_real lo, hi;     /* mean dark / bright grey level on the ring */
-    int32_t resp;        /* ChESS response */
-    int32_t pol;         /* +1: sector from dir 0 to dir 1 is bright; -1 dark */
-    int32_t link[4];     /* neighbour along dir k, -1 if none */
-    int32_t back[4];     /* the neighbour's half-line pointing back */
-    vvs_real l2[4];      /* squared distance to it, pixels^2 */
-    int32_t gi, gj;      /* lattice coordinates in the component */
-    int32_t off, comp;   /* lattice rotation of dir 0, component id */
-} vvs__cb_cand;
+/* ---- internal: byte sizes of the detectors' private records (their types
+ * are in src/detect_internal.h, checked against these at compile time), so
+ * that the workspace sizes below are integer constant expressions. ---- */
+#define VVS__REAL_ROUND(bytes) (((bytes) + sizeof(vvs_real) - 1) / sizeof(vvs_real) * sizeof(vvs_real))
+#define VVS__CB_CAND_BYTES VVS__REAL_ROUND(18 * sizeof(vvs_real) + 14 * sizeof(int32_t))
 #define VVS__CB_RESP_ROWS 7
 /* ---- end of internal ---- */
 
@@ -87,7 +77,7 @@ typedef struct vvs__cb_cand {
 /* Reals of workspace for frames up to width pixels wide. */
 #define VVS_CHESSBOARD_WORK_LEN(width, rows, cols)                                               \
     ((VVS__CB_RESP_ROWS * (size_t)(width) * sizeof(int32_t) +                                  \
-      VVS_CHESSBOARD_MAX_CAND(rows, cols) * (sizeof(vvs__cb_cand) + sizeof(int32_t)) +         \
+      VVS_CHESSBOARD_MAX_CAND(rows, cols) * (VVS__CB_CAND_BYTES + sizeof(int32_t)) +         \
       (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 2 * ((size_t)(width) / 2 + 2) +       \
       6 * sizeof(vvs_real) +                                                                     \
       sizeof(vvs_real) - 1) / sizeof(vvs_real))
@@ -160,18 +150,9 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
  * turn and the same rule applies.  vvs_circles_info.symmetric says when.
  */
 
-/* ---- internal (workspace size only) ---- */
-typedef struct vvs__blob_acc {
-    int64_t sx, sy, sxx, sxy, syy;         /* moments, pixels */
-    int32_t parent, area, x0, x1, y0, y1;  /* union-find, pixels, bbox */
-    int32_t last, border;                  /* last row seen, touches frame edge */
-} vvs__blob_acc;
-typedef struct vvs__blob {
-    vvs_real x, y;      /* refined centre, pixels */
-    vvs_real area;      /* pixels */
-    int32_t a, b, comp; /* lattice coordinates, walk id */
-    vvs_real e[2][2];   /* local lattice vectors, pixels */
-} vvs__blob;
+/* ---- internal (workspace size only, see above) ---- */
+#define VVS__BLOB_ACC_BYTES (5 * sizeof(int64_t) + 8 * sizeof(int32_t))
+#define VVS__BLOB_BYTES VVS__REAL_ROUND(7 * sizeof(vvs_real) + 3 * sizeof(int32_t))
 #define VVS__CIRCLE_RUNS(width) ((size_t)(width) / 2 + 2)
 /* ---- end of internal ---- */
 
@@ -181,9 +162,9 @@ typedef struct vvs__blob {
 /* Reals of workspace for frames up to width pixels wide. */
 #define VVS_CIRCLES_WORK_LEN(width, rows, cols)                                                  \
     (((size_t)(width) * sizeof(int32_t) + 2 * VVS__CIRCLE_RUNS(width) * 3 * sizeof(int32_t) +    \
-      2 * (2 * VVS__CIRCLE_RUNS(width)) * sizeof(vvs__blob_acc) +                                \
+      2 * (2 * VVS__CIRCLE_RUNS(width)) * VVS__BLOB_ACC_BYTES +                                \
       2 * VVS__CIRCLE_RUNS(width) * sizeof(int32_t) +                                            \
-      VVS_CIRCLES_MAX_BLOBS(rows, cols) * (sizeof(vvs__blob) + sizeof(int32_t)) +                \
+      VVS_CIRCLES_MAX_BLOBS(rows, cols) * (VVS__BLOB_BYTES + sizeof(int32_t)) +                \
       (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 128 + sizeof(vvs_real) - 1) /          \
      sizeof(vvs_real))
 

@@ -43,9 +43,7 @@ static vvs_camera truth_camera(vvs_model model)
 {
     vvs_camera c;
     std::memset(&c, 0, sizeof c);
-    vvs_camera_init(&c, model, 601.6, 603.2, 323.5, 237.75);
-    c.width = 640;
-    c.height = 480;
+    vvs_camera_init(&c, model, 640, 480, 601.6, 603.2, 323.5, 237.75);
     if (model == VVS_MODEL_BROWN) {
         c.p[VVS_P_K1] = -0.28;
         c.p[VVS_P_K2] = 0.09;

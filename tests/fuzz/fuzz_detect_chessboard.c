@@ -126,7 +126,7 @@ static int make_corpus(const char *dir)
         t.rows = rows;
         t.cols = cols;
         t.spacing = VVS_R(0.02);
-        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, (vvs_real)(1.2 * w), (vvs_real)(1.2 * w),
+        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, w, h, (vvs_real)(1.2 * w), (vvs_real)(1.2 * w),
                         (vvs_real)(w / 2), (vvs_real)(h / 2));
         c.x = (vvs_real)(0.01 * (cols - 1));
         c.y = (vvs_real)(0.01 * (rows - 1));

@@ -5,9 +5,7 @@
 
 void tu_camera(vvs_model model, vvs_camera *cam)
 {
-    vvs_camera_init(cam, model, VVS_R(600.0), VVS_R(604.0), VVS_R(322.0), VVS_R(238.0));
-    cam->width = 640;
-    cam->height = 480;
+    vvs_camera_init(cam, model, 640, 480, VVS_R(600.0), VVS_R(604.0), VVS_R(322.0), VVS_R(238.0));
     switch (model) {
     case VVS_MODEL_RADIAL:
         cam->p[VVS_P_KD] = VVS_R(-4e-7);

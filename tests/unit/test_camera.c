@@ -143,7 +143,7 @@ static void test_radial_matches_appendix_c(void **state)
     double px = 557.38, py = 556.93, u0 = 379.10, v0 = 248.84, K = -4.96e-7;
     double x = X / Z, y = Y / Z, up = u - u0, vp = v - v0, r2 = up * up + vp * vp;
     (void)state;
-    vvs_camera_init(&cam, VVS_MODEL_RADIAL, (vvs_real)px, (vvs_real)py, (vvs_real)u0, (vvs_real)v0);
+    vvs_camera_init(&cam, VVS_MODEL_RADIAL, 730, 512, (vvs_real)px, (vvs_real)py, (vvs_real)u0, (vvs_real)v0);
     cam.p[VVS_P_KD] = (vvs_real)K;
     Xc.x = (vvs_real)X;
     Xc.y = (vvs_real)Y;
@@ -209,7 +209,7 @@ static void test_bad_input(void **state)
     bad = cam;
     bad.model = (vvs_model)7;
     assert_int_equal(vvs_camera_check(&bad), VVS_ERR_INVALID);
-    assert_int_equal(vvs_camera_init(&bad, VVS_MODEL_BROWN, VVS_R(0.0), VVS_R(1.0), VVS_R(0.0), VVS_R(0.0)), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_init(&bad, VVS_MODEL_BROWN, 640, 480, VVS_R(0.0), VVS_R(1.0), VVS_R(0.0), VVS_R(0.0)), VVS_ERR_INVALID);
     obs.x = (vvs_real)NAN;
     assert_int_equal(vvs_camera_undistort(&cam, &obs, &xn), VVS_ERR_NONFINITE);
     /* brown beyond its fold has no inverse: an error, never a wrong point */
@@ -224,6 +224,69 @@ static void test_bad_input(void **state)
     assert_string_equal(vvs_param_name(VVS_MODEL_PERSPECTIVE, 4), "?");
 }
 
+/* vvs_camera_init checks the size; the checked accessors accept exactly
+ * the parameters the model names (vvs_param_name) and refuse the aliases. */
+static void test_init_and_params(void **state)
+{
+    static const struct {
+        vvs_param_id id;
+        const char *name;
+    } ids[] = {{VVS_PARAM_PX, "px"}, {VVS_PARAM_PY, "py"}, {VVS_PARAM_U0, "u0"},
+               {VVS_PARAM_V0, "v0"}, {VVS_PARAM_KD, "Kd"}, {VVS_PARAM_G1, "g1"},
+               {VVS_PARAM_G2, "g2"}, {VVS_PARAM_G3, "g3"}, {VVS_PARAM_G4, "g4"},
+               {VVS_PARAM_K1, "k1"}, {VVS_PARAM_K2, "k2"}, {VVS_PARAM_P1, "p1"},
+               {VVS_PARAM_P2, "p2"}, {VVS_PARAM_K3, "k3"}};
+    vvs_camera cam, keep;
+    vvs_real v;
+    size_t k, m;
+    (void)state;
+    memset(&cam, 0x5a, sizeof cam);
+    keep = cam;
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, 0, 480, VVS_R(600.0), VVS_R(600.0),
+                                     VVS_R(320.0), VVS_R(240.0)), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, 640, -1, VVS_R(600.0), VVS_R(600.0),
+                                     VVS_R(320.0), VVS_R(240.0)), VVS_ERR_INVALID);
+    assert_memory_equal(&cam, &keep, sizeof cam);
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, 640, 480, VVS_R(600.0), VVS_R(601.0),
+                                     VVS_R(320.0), VVS_R(240.0)), VVS_OK);
+    assert_int_equal(cam.width, 640);
+    assert_int_equal(cam.height, 480);
+    assert_int_equal(vvs_camera_check(&cam), VVS_OK);
+    for (m = 0; m < sizeof models / sizeof models[0]; m++) {
+        tu_camera(models[m], &cam);
+        for (k = 0; k < sizeof ids / sizeof ids[0]; k++) {
+            int32_t i = (int32_t)((uint32_t)ids[k].id & 0xFu);
+            int has = strcmp(vvs_param_name(models[m], i), ids[k].name) == 0;
+            v = VVS_R(-7.0);
+            assert_int_equal(vvs_camera_param(&cam, ids[k].id, &v), has ? VVS_OK : VVS_ERR_INVALID);
+            if (has)
+                assert_true(v == cam.p[i]);
+            else
+                assert_true(v == VVS_R(-7.0)); /* untouched */
+            keep = cam;
+            assert_int_equal(vvs_camera_set_param(&cam, ids[k].id, VVS_R(0.5) + cam.p[i]),
+                             has ? VVS_OK : VVS_ERR_INVALID);
+            if (!has)
+                assert_memory_equal(&cam, &keep, sizeof cam);
+        }
+    }
+    /* the alias that reads silently through p[]: refused through the accessor */
+    tu_camera(VVS_MODEL_RADIAL, &cam);
+    assert_int_equal(VVS_P_K1, VVS_P_KD);
+    assert_int_equal(vvs_camera_param(&cam, VVS_PARAM_K1, &v), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_param(&cam, VVS_PARAM_KD, &v), VVS_OK);
+    assert_true(v == cam.p[VVS_P_KD]);
+    /* a value that would make the camera invalid is refused, camera untouched */
+    keep = cam;
+    assert_int_equal(vvs_camera_set_param(&cam, VVS_PARAM_PX, VVS_R(0.0)), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_set_param(&cam, VVS_PARAM_KD, (vvs_real)NAN), VVS_ERR_NONFINITE);
+    assert_memory_equal(&cam, &keep, sizeof cam);
+    assert_int_equal(vvs_camera_param(&cam, (vvs_param_id)0x7ff, &v), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_param(NULL, VVS_PARAM_PX, &v), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_param(&cam, VVS_PARAM_PX, NULL), VVS_ERR_INVALID);
+    assert_int_equal(vvs_camera_set_param(NULL, VVS_PARAM_PX, VVS_R(1.0)), VVS_ERR_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +295,7 @@ int main(void)
         cmocka_unit_test(test_radial_matches_appendix_c),
         cmocka_unit_test(test_distort_undistort_roundtrip),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_init_and_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

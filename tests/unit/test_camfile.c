@@ -337,7 +337,7 @@ static void test_write_refuses(void **state)
     FILE *f = tmpfile();
     (void)state;
     assert_non_null(f);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(800.0), VVS_R(800.0),
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 640, 480, VVS_R(800.0), VVS_R(800.0),
                                      VVS_R(320.0), VVS_R(240.0)), VVS_OK);
     cam.width = 640;
     cam.height = 0; /* half an image size */
@@ -362,7 +362,7 @@ static void test_write_file_atomic(void **state)
     assert_non_null(f);
     fputs("old\n", f);
     fclose(f);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, VVS_R(800.0), VVS_R(800.0),
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, 640, 480, VVS_R(800.0), VVS_R(800.0),
                                      VVS_R(320.0), VVS_R(240.0)), VVS_OK);
     cam.p[VVS_P_PX] = VVS_R(0.0); /* invalid: refused, old file intact */
     assert_int_equal(camfile_write_file(path, &cam, 0.5, &d), VVS_ERR_INVALID);

@@ -204,7 +204,7 @@ static vvs_err c_detect(const ctx *c, uint64_t *h)
     vvs_real *dwork = workspace(c, VVS_CHESSBOARD_WORK_LEN(W, ROWS, COLS), &db);
     int32_t k;
     vvs_err e;
-    vvs_camera_init(&cam, VVS_MODEL_BROWN, VVS_R(300.0), VVS_R(300.0), VVS_R(161.0), VVS_R(118.0));
+    vvs_camera_init(&cam, VVS_MODEL_BROWN, W, H, VVS_R(300.0), VVS_R(300.0), VVS_R(161.0), VVS_R(118.0));
     cam.p[VVS_P_K1] = VVS_R(-0.15);
     memset(&o, 0, sizeof o);
     o.noise_sigma = VVS_R(2.0);

@@ -387,7 +387,7 @@ static void test_renderer_source(void **st)
     board.target.rows = 4;
     board.target.cols = 5;
     board.target.spacing = VVS_R(0.02);
-    assert_int_equal(vvs_camera_init(&board.cam, VVS_MODEL_PERSPECTIVE, VVS_R(200.0), VVS_R(200.0),
+    assert_int_equal(vvs_camera_init(&board.cam, VVS_MODEL_PERSPECTIVE, W, H, VVS_R(200.0), VVS_R(200.0),
                                      VVS_R(80.0), VVS_R(60.0)), VVS_OK);
     cam.config.render = render_board;
     cam.config.render_user = &board;

@@ -186,10 +186,8 @@ static void test_mc_pose(void **state)
     double worst = 0, tv[6];
     (void)state;
     memset(a, 0, sizeof a);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_BROWN, VVS_R(800.0), VVS_R(805.0), VVS_R(322.0),
-                                     VVS_R(236.0)), VVS_OK);
-    cam.width = 640;
-    cam.height = 480;
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_BROWN, 640, 480, VVS_R(800.0), VVS_R(805.0),
+                                     VVS_R(322.0), VVS_R(236.0)), VVS_OK);
     cam.p[VVS_P_K1] = VVS_R(-0.2);
     cam.p[VVS_P_K2] = VVS_R(0.05);
     cam.p[VVS_P_P1] = VVS_R(0.001);
@@ -239,10 +237,8 @@ static void test_mc_calib_single(void **state)
     double worst = 0, tv[6];
     (void)state;
     memset(a, 0, sizeof a);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, VVS_R(557.38), VVS_R(556.93), VVS_R(379.10),
-                                     VVS_R(248.84)), VVS_OK);
-    cam.width = 730;
-    cam.height = 512;
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_RADIAL, 730, 512, VVS_R(557.38), VVS_R(556.93),
+                                     VVS_R(379.10), VVS_R(248.84)), VVS_OK);
     cam.p[VVS_P_KD] = VVS_R(-4.96e-7);
     np = vvs_model_nparams(cam.model);
     nr = synth_rig(0.03, obj, MC_MAXPTS);
@@ -300,10 +296,8 @@ static void test_mc_calib_multi(void **state)
     char name[32];
     (void)state;
     memset(a, 0, sizeof a);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_BROWN, VVS_R(800.0), VVS_R(805.0), VVS_R(322.0),
-                                     VVS_R(236.0)), VVS_OK);
-    cam.width = 640;
-    cam.height = 480;
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_BROWN, 640, 480, VVS_R(800.0), VVS_R(805.0),
+                                     VVS_R(322.0), VVS_R(236.0)), VVS_OK);
     cam.p[VVS_P_K1] = VVS_R(-0.2);
     cam.p[VVS_P_K2] = VVS_R(0.05);
     cam.p[VVS_P_P1] = VVS_R(0.001);

@@ -157,7 +157,7 @@ static void render_fronto(double shift, const vvs_render_opts *o, int32_t stride
     vvs_target t = board(6, 9, 0.032);
     vvs_pose P = fronto((200.5 + shift - 320.0) / 500.0, (100.5 - 240.0) / 500.0, 1.0);
     vvs_image_mut out = frame(stride);
-    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(500.0), VVS_R(500.0),
+    assert_int_equal(vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, W, H, VVS_R(500.0), VVS_R(500.0),
                                      VVS_R(320.0), VVS_R(240.0)),
                      VVS_OK);
     assert_int_equal(vvs_render_target(&t, &cam, &P, o, g_work, VVS_RENDER_WORK_LEN(W), &out,
@@ -213,7 +213,7 @@ static void test_disc_area(void **state)
         memset(&o, 0, sizeof o);
         o.gain = VVS_R(250.0);
         o.background = VVS_R(1.0);
-        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(500.0), VVS_R(500.0), VVS_R(320.0),
+        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, W, H, VVS_R(500.0), VVS_R(500.0), VVS_R(320.0),
                         VVS_R(240.0));
         assert_int_equal(vvs_render_target(&t, &cam, &P, &o, g_work, VVS_RENDER_WORK_LEN(W), &out,
                                            g_truth, 20),

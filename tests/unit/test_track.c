@@ -59,10 +59,8 @@ static vvs_image view(void)
 
 static void perspective(vvs_camera *cam)
 {
-    vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
+    vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, W, H, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
                     VVS_R(240.0));
-    cam->width = W;
-    cam->height = H;
 }
 
 static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_pose *P,

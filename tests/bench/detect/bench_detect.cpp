@@ -75,7 +75,7 @@ std::vector<Frame> make_frames(int nmax, int stride)
     static vvs_real rwork[VVS_RENDER_WORK_LEN(W)];
     std::vector<Frame> out;
     vvs_camera cam;
-    vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 600, 604, 322, 238);
+    vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, W, H, 600, 604, 322, 238);
     vvs_target t{};
     t.type = VVS_TARGET_CHESSBOARD;
     t.rows = ROWS;
