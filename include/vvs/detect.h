@@ -77,7 +77,7 @@ extern "C" {
 /* Reals of workspace for frames up to width pixels wide. */
 #define VVS_CHESSBOARD_WORK_LEN(width, rows, cols)                                               \
     ((VVS__CB_RESP_ROWS * (size_t)(width) * sizeof(int32_t) +                                  \
-      VVS_CHESSBOARD_MAX_CAND(rows, cols) * (VVS__CB_CAND_BYTES + sizeof(int32_t)) +         \
+      VVS_CHESSBOARD_MAX_CAND(rows, cols) * (VVS__CB_CAND_BYTES + sizeof(int32_t)) +             \
       (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 2 * ((size_t)(width) / 2 + 2) +       \
       6 * sizeof(vvs_real) +                                                                     \
       sizeof(vvs_real) - 1) / sizeof(vvs_real))
@@ -162,9 +162,9 @@ vvs_err vvs_detect_chessboard(const vvs_image *img, size_t img_len, const vvs_ta
 /* Reals of workspace for frames up to width pixels wide. */
 #define VVS_CIRCLES_WORK_LEN(width, rows, cols)                                                  \
     (((size_t)(width) * sizeof(int32_t) + 2 * VVS__CIRCLE_RUNS(width) * 3 * sizeof(int32_t) +    \
-      2 * (2 * VVS__CIRCLE_RUNS(width)) * VVS__BLOB_ACC_BYTES +                                \
+      2 * (2 * VVS__CIRCLE_RUNS(width)) * VVS__BLOB_ACC_BYTES +                                  \
       2 * VVS__CIRCLE_RUNS(width) * sizeof(int32_t) +                                            \
-      VVS_CIRCLES_MAX_BLOBS(rows, cols) * (VVS__BLOB_BYTES + sizeof(int32_t)) +                \
+      VVS_CIRCLES_MAX_BLOBS(rows, cols) * (VVS__BLOB_BYTES + sizeof(int32_t)) +                  \
       (size_t)(rows) * (size_t)(cols) * sizeof(int32_t) + 128 + sizeof(vvs_real) - 1) /          \
      sizeof(vvs_real))
 
