@@ -3,6 +3,11 @@
 #include "vvs/camera.h"
 #include "camera_models.h"
 #include "vmath.h"
+#include "static_assert.h"
+
+/* vvs_param_id (vvs/camera.h): 4 bits of index, one bit per model above them */
+VVS__STATIC_ASSERT(VVS_CAM_MAX_PARAMS <= 16 && VVS_MODEL_COUNT == 4 && VVS__PM_ALL == 0xF,
+                   param_id_layout);
 
 static const char *const param_names[VVS_MODEL_COUNT][VVS_CAM_MAX_PARAMS] = {
     {"px", "py", "u0", "v0", NULL, NULL, NULL, NULL, NULL},
