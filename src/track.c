@@ -262,7 +262,7 @@ vvs_err vvs_tracker_step(vvs_tracker *t, const vvs_image *img, size_t img_len,
     }
     if (r->state != VVS_TRACK_TRACKED) {
         memset(&rep, 0, sizeof rep);
-        e = vvs_pose_estimate(&t->cam, t->pts, t->n, NULL, &pose, &rep, NULL);
+        e = vvs_pose_estimate(&t->cam, t->pts, t->n, NULL, &pose, NULL, &rep);
         if (e == VVS_OK)
             r->state = VVS_TRACK_DETECTED;
     }

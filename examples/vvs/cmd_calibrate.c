@@ -133,9 +133,9 @@ static vvs_err solve(const vvs_pts_set *ps, const char *points, const vvs_view *
             k++;
         }
         if (rc == VVS_OK)
-            rc = vvs_calib_solve(cam, views, m, vp, opts, work, work_len, rep, vr);
+            rc = vvs_calib_solve(cam, views, m, opts, work, work_len, vp, rep, vr);
     } else {
-        rc = vvs_calibrate(cam, views, m, vp, opts, work, work_len, rep, vr);
+        rc = vvs_calibrate(cam, views, m, opts, work, work_len, vp, rep, vr);
     }
     if (rc != VVS_OK && errbuf[0] == '\0')
         snprintf(errbuf, errcap, "calibration failed: %s", vvs_strerror(rc));
@@ -277,11 +277,12 @@ int cmd_calibrate(int argc, char **argv)
     if (intr) {
         vvs_real k[4];
         if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, model, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            vvs_camera_init(&cam, model, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
             goto out;
         }
+        cam.width = cam.height = 0; /* unknown until the points are read */
     }
 
     if (points) {

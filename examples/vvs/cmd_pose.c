@@ -130,11 +130,12 @@ int cmd_pose(int argc, char **argv)
     } else {
         vvs_real k[4];
         if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
             cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
                       intr);
             goto usage_out;
         }
+        cam.width = cam.height = 0; /* unknown until the points are read */
     }
     if (points) {
         if (cli_load_points(cmd, points, &ps) != 0)
@@ -199,7 +200,7 @@ int cmd_pose(int argc, char **argv)
             vvs_pose tmp;
             int32_t planar = 0;
             v->method = "estimate";
-            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &rep, &amb);
+            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &amb, &rep);
             /* The ambiguity is reported for planar targets only (0: both
              * starts reached the same minimum); ask the initialiser which. */
             if (rc == VVS_OK && vvs_pose_init(&cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&

@@ -128,7 +128,7 @@ static int make_corpus(const char *dir)
         t.rows = rows;
         t.cols = cols;
         t.spacing = VVS_R(0.02);
-        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, (vvs_real)(1.2 * w), (vvs_real)(1.2 * w),
+        vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, w, h, (vvs_real)(1.2 * w), (vvs_real)(1.2 * w),
                         (vvs_real)(w / 2), (vvs_real)(h / 2));
         c.x = (vvs_real)(0.01 * ((k & 1) ? 2 * cols - 1 : cols - 1));
         c.y = (vvs_real)(0.01 * (rows - 1));
@@ -158,7 +158,7 @@ static int make_corpus(const char *dir)
         out.width = w;
         out.height = h;
         out.stride = w;
-        if (vvs_render_target(&t, &cam, &P, &o, &out, rwork, VVS_RENDER_WORK_LEN(320), NULL, 0) != VVS_OK)
+        if (vvs_render_target(&t, &cam, &P, &o, rwork, VVS_RENDER_WORK_LEN(320), &out, NULL, 0) != VVS_OK)
             return 1;
         memset(buf, 0, HDR);
         buf[0] = (uint8_t)(w & 255);

@@ -71,7 +71,7 @@ static int pts_round_trip(const char *path)
 int main(int argc, char **argv)
 {
     vvs_camera cam;
-    if (argc != 2 || vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 800, 800, 320, 240) != VVS_OK)
+    if (argc != 2 || vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 640, 480, 800, 800, 320, 240) != VVS_OK)
         return 2;
     if (make_points(&cam) || solve_pose(&cam)) {
         printf("core: pose FAILED\n");

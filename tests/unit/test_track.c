@@ -59,10 +59,8 @@ static vvs_image view(void)
 
 static void perspective(vvs_camera *cam)
 {
-    vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
+    vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, W, H, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
                     VVS_R(240.0));
-    cam->width = W;
-    cam->height = H;
 }
 
 static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_pose *P,
@@ -78,7 +76,7 @@ static void render_pose(const vvs_target *t, const vvs_camera *cam, const vvs_po
     out.width = W;
     out.height = H;
     out.stride = W;
-    assert_int_equal(vvs_render_target(t, cam, P, &o, &out, g_rwork, VVS_RENDER_WORK_LEN(W),
+    assert_int_equal(vvs_render_target(t, cam, P, &o, g_rwork, VVS_RENDER_WORK_LEN(W), &out,
                                        g_truth, 72),
                      VVS_OK);
 }

@@ -245,8 +245,8 @@ static vvs_err draw_board(void *user, uint32_t seq, uint64_t ts, const vvs_image
     vvs_image_mut im = *out;
     (void)ts;
     s->opts.seed = seq; /* fresh noise per frame */
-    return vvs_render_target(&s->t, &s->cam, &s->cMo, &s->opts, &im, g_rwork,
-                             VVS_RENDER_WORK_LEN(W), s->truth, ROWS * COLS);
+    return vvs_render_target(&s->t, &s->cam, &s->cMo, &s->opts, g_rwork, VVS_RENDER_WORK_LEN(W),
+                             &im, s->truth, ROWS * COLS);
 }
 
 static void board_scene(scene *s)
