@@ -52,8 +52,8 @@ LIB := $(BUILDDIR)/libvvs.a
 CORE_OBJ := $(patsubst ./src/%.c,$(BUILDDIR)/src/%.o,$(VVS_CORE_SRC))
 
 # Host side: file formats and CLI helpers (examples/common), the tool.
-HOST_SRC := $(sort $(wildcard examples/common/*.c))
-HOST_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(HOST_SRC))
+HOST_SRC := $(sort $(wildcard examples/common/*.c)) $(sort $(wildcard src/host/*.c))
+HOST_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(patsubst src/host/%,host/%,$(HOST_SRC)))
 HOSTLIB := $(BUILDDIR)/libhost.a
 CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
 CLI := $(BUILDDIR)/vvs
@@ -100,6 +100,9 @@ $(BUILDDIR)/%.o: %.c
 $(BUILDDIR)/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILDDIR)/host/%.o: src/host/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -Iexamples/common $(CFLAGS) -c $< -o $@
 $(LIB): $(CORE_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^

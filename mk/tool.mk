@@ -73,3 +73,7 @@ $(eval $(call vvs_deps,tool))
 # fuzz_image.c, fuzz_targetspec.c) are listed in mk/fuzz.mk; the decoders'
 # libraries are this fragment's.
 $(BUILDDIR)/fuzz/replay_image: LDLIBS += $(IMAGE_IO_LDLIBS)
+
+# The frame-source API (src/host/source.c) holds the ports' decode buffer
+# and the libcamera module loader.
+$(BUILDDIR)/host/source.o: CPPFLAGS += $(PORTS_DEFS) $(if $(filter 1,$(VVS_WITH_LIBCAMERA)),-DVVS_WITH_LIBCAMERA)

@@ -16,6 +16,9 @@
 #include "vvs/target.h"
 #include "vvs/detect.h"
 #include "track.h"
+#include "vvs/host/file_list.h"
+#include "vvs/host/image_views.h"
+#include "vvs/outliers.h"
 
 #define CLI_STR_(x) #x
 #define CLI_STR(x) CLI_STR_(x) /* a macro's value as a string literal */
@@ -49,10 +52,50 @@ void cli_diag(const char *cmd, const char *path, const diag *d);
  * that file; else standard output.  NULL, after a message, when both are. */
 FILE *cli_report_stream(const char *cmd, const char *out1, const char *out2);
 
-/* If argv[*i] is the option `name` ("--x VALUE" or "--x=VALUE"), set *val,
- * advance *i past it and return 1; a missing value prints an error and
- * returns -1.  0 when argv[*i] is another argument. */
-int cli_opt(int argc, char **argv, int *i, const char *cmd, const char *name, const char **val);
+/* One option of a command's table.  Each command declares a static table
+ * and a struct of its arguments as given (strings, flags); cli_parse fills
+ * the struct at the offsets the table names. */
+typedef enum cli_kind {
+    CLI_FLAG,     /* "--x": int at offset set to 1 */
+    CLI_VALUE,    /* "--x VALUE" or "--x=VALUE": const char * at offset */
+    CLI_OPTIONAL  /* "--x [VALUE]": the next argument unless it starts with '-';
+                     "--x=VALUE"; NULL when absent (only through call) */
+} cli_kind;
+
+typedef struct cli_option {
+    const char *name;   /* "--output" */
+    const char *alias;  /* "-o", or NULL */
+    cli_kind kind;
+    size_t offset;      /* of the field in the arguments struct */
+    /* instead of storing: called with the arguments struct and the value
+     * (NULL for a flag or an absent optional value); 0, or -1 after a
+     * message */
+    int (*call)(void *args, const char *value);
+} cli_option;
+
+/* A table and the struct it fills; a command may pass several (its own,
+ * then the frame-source options of source.h). */
+typedef struct cli_table {
+    const cli_option *opts;
+    size_t n;
+    void *args;
+} cli_table;
+#define CLI_TABLE(opts, args) {(opts), sizeof(opts) / sizeof((opts)[0]), (args)}
+
+#define CLI_PARSE_OK 0
+#define CLI_PARSE_HELP 1
+/* Parse argv[1..argc-1] against the tables.  "-h"/"--help" returns
+ * CLI_PARSE_HELP (the caller prints its usage).  Other arguments go to
+ * pos[*npos] (pos has argc entries) when pos is given and they do not look
+ * like options ("-" alone does not); otherwise they are an error.
+ * CLI_PARSE_OK, CLI_PARSE_HELP, or -1 after "unknown argument '...' (see
+ * vvs CMD --help)" or "--x needs a value". */
+int cli_parse(const char *cmd, int argc, char **argv, const cli_table *tables, size_t ntables,
+              char **pos, int *npos);
+
+/* Each option of the tables named in usage (the tool's help matches its
+ * parser).  0, or -1 after naming the missing option on stderr. */
+int cli_usage_check(const char *cmd, const char *usage, const cli_table *tables, size_t ntables);
 
 /* Comma-separated finite numbers: exactly n of them.  0 on success. */
 int cli_parse_reals(const char *s, vvs_real *out, int n);
@@ -85,38 +128,28 @@ int cli_parse_size(const char *s, int32_t *w, int32_t *h);
  * with a message printed. */
 int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_camera *cam);
 
+/* --images GLOB: append the files matching pattern (in name order, kept
+ * in l) to the list *paths of *n entries (reallocated).  0, or -1 with a
+ * message printed. */
+int cli_glob(const char *cmd, const char *pattern, vvs_file_list *l, char ***paths, int *n);
+
 /* Milliseconds on a monotonic clock (differences only). */
 double cli_now_ms(void);
 
 /* --- images: detection of a target in image files (board.c) -------------- */
 
-/* What detection found in one image. */
-typedef struct cli_image_result {
-    const char *path;          /* as given */
-    char name[PTS_NAME_MAX];   /* the view's name: the file's base name, made unique */
-    vvs_err status;            /* VVS_OK: found; VVS_ERR_NOT_FOUND: no board; other: failed */
-    char detail[160];          /* why not found, or a remark ("symmetric board: ...") */
-    int32_t view;              /* index of its view in the point set, -1 if none */
-    int32_t n;                 /* points found */
-    track_detect_info info;    /* the detector's account */
-    double ms;                 /* detection time, milliseconds */
-} cli_image_result;
-
-/* Read every image (PGM, and JPEG / PNG when built with them), detect t in
- * it (chessboard or circle grid) and put one view per image with the target
- * into the tool's point set *out ("image W H" from the images, which must
- * all have one size).  res[n] receives each image's result.  0 on success
- * (targets found or not); -1 with a message printed for an unreadable
- * image or mixed sizes. */
+/* vvs_image_views_detect into the tool's point set *out (one per run).
+ * 0 on success (targets found or not); -1 with a message printed for an
+ * unreadable image or mixed sizes. */
 int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, int n,
-                      pts_set **out, cli_image_result *res);
+                      pts_set **out, vvs_image_view_result *res);
 
 /* Summary line: "left01.pgm: found 54 points" or "...: NOT FOUND (why)". */
-void cli_print_image(FILE *f, const cli_image_result *r);
+void cli_print_image(FILE *f, const vvs_image_view_result *r);
 /* "images: N (k with the target, m without)" and a line per image. */
-void cli_print_images(FILE *f, const cli_image_result *r, int32_t n);
+void cli_print_images(FILE *f, const vvs_image_view_result *r, int32_t n);
 /* The "images" array of the JSON outputs (a key must be pending). */
-void cli_json_images(json_writer *w, const cli_image_result *r, int32_t n);
+void cli_json_images(json_writer *w, const vvs_image_view_result *r, int32_t n);
 
 /* --- naming ------------------------------------------------------------- */
 
@@ -139,19 +172,16 @@ typedef struct cli_view_result {
     vvs_term termination;
     vvs_real ambiguity;   /* planar no-guess: RMS(best)/RMS(second); < 0: none */
     /* calibrate only */
-    int32_t outlier;      /* RMS above CLI_OUTLIER_RATIO x the median view RMS (and
-                             above CLI_OUTLIER_MIN_PX) */
+    int32_t outlier;      /* RMS above VVS_OUTLIER_RATIO x the median view RMS (and
+                             above VVS_OUTLIER_MIN_PX) */
     int32_t dropped;      /* --drop-outliers: left out of the final solve */
     vvs_real first_rms_px; /* ... its RMS in the first solve */
     int32_t has_truth;    /* synthetic views: the pose error against the truth */
     vvs_real truth_rot_deg, truth_trans_mm;
 } cli_view_result;
 
-/* A calibration view is flagged as an outlier when its RMS error exceeds
- * both CLI_OUTLIER_RATIO times the median view RMS and CLI_OUTLIER_MIN_PX. */
-#define CLI_OUTLIER_RATIO 3.0
-#define CLI_OUTLIER_MIN_PX 0.2
-/* Set v[i].outlier over the views that have a pose; returns the count. */
+/* Set v[i].outlier over the views that have a pose (vvs_flag_outliers with
+ * its defaults); returns the count. */
 int32_t cli_flag_outliers(cli_view_result *v, int32_t n);
 
 /* Everything a run reports. */
@@ -177,7 +207,7 @@ typedef struct cli_result {
     /* image input (calibrate / pose on images or a camera); 0 / NULL otherwise */
     const char *target;        /* the target spec */
     int32_t nimages;
-    const cli_image_result *images;
+    const vvs_image_view_result *images;
     const char *source;        /* calibrate from a camera: "v4l2 /dev/video0", ... */
     int32_t frames_seen;       /* ... frames read while collecting the views */
     int32_t n_outliers;        /* calibrate: views flagged */

@@ -39,25 +39,89 @@ FILE *cli_report_stream(const char *cmd, const char *out1, const char *out2)
     return n > 1 ? NULL : n ? stderr : stdout;
 }
 
-int cli_opt(int argc, char **argv, int *i, const char *cmd, const char *name, const char **val)
+/* Does a name option[=value]?  1 with *val (NULL: no '=' part), else 0. */
+static int match(const char *a, const char *name, const char **val)
 {
-    const char *a = argv[*i];
-    size_t n = strlen(name);
-    if (strncmp(a, name, n) != 0)
+    size_t n;
+    if (!name)
         return 0;
-    if (a[n] == '=') {
-        *val = a + n + 1;
-        return 1;
-    }
-    if (a[n] != '\0')
+    n = strlen(name);
+    if (strncmp(a, name, n) != 0 || (a[n] != '\0' && a[n] != '='))
         return 0;
-    if (*i + 1 >= argc) {
-        cli_error(cmd, "%s needs a value", name);
-        return -1;
-    }
-    *i += 1;
-    *val = argv[*i];
+    *val = a[n] == '=' ? a + n + 1 : NULL;
     return 1;
+}
+
+/* Take argv[*i] as option o: 0, or -1 after a message. */
+static int take(const char *cmd, int argc, char **argv, int *i, const cli_option *o, void *args,
+                const char *val)
+{
+    char *base = args;
+    if (o->kind == CLI_FLAG) {
+        if (val)
+            return 1; /* "--flag=x" is not the flag */
+        if (o->call)
+            return o->call(args, NULL);
+        *(int *)(void *)(base + o->offset) = 1;
+        return 0;
+    }
+    if (!val && o->kind == CLI_OPTIONAL && *i + 1 < argc && argv[*i + 1][0] != '-')
+        val = argv[++*i];
+    else if (!val && o->kind == CLI_VALUE) {
+        if (*i + 1 >= argc) {
+            cli_error(cmd, "%s needs a value", o->name);
+            return -1;
+        }
+        val = argv[++*i];
+    }
+    if (o->call)
+        return o->call(args, val);
+    *(const char **)(void *)(base + o->offset) = val;
+    return 0;
+}
+
+int cli_parse(const char *cmd, int argc, char **argv, const cli_table *tables, size_t ntables,
+              char **pos, int *npos)
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int r = 1;
+        size_t t, k;
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0)
+            return CLI_PARSE_HELP;
+        for (t = 0; t < ntables && r == 1; t++)
+            for (k = 0; k < tables[t].n && r == 1; k++) {
+                const cli_option *o = &tables[t].opts[k];
+                const char *val;
+                if (match(a, o->name, &val) || match(a, o->alias, &val))
+                    r = take(cmd, argc, argv, &i, o, tables[t].args, val);
+            }
+        if (r < 0)
+            return -1;
+        if (r == 0)
+            continue;
+        if (!pos || (a[0] == '-' && a[1] != '\0')) {
+            cli_error(cmd, "unknown argument '%s' (see vvs %s --help)", a, cmd);
+            return -1;
+        }
+        pos[(*npos)++] = argv[i];
+    }
+    return CLI_PARSE_OK;
+}
+
+int cli_usage_check(const char *cmd, const char *usage, const cli_table *tables, size_t ntables)
+{
+    size_t t, k;
+    for (t = 0; t < ntables; t++)
+        for (k = 0; k < tables[t].n; k++) {
+            const cli_option *o = &tables[t].opts[k];
+            if (!strstr(usage, o->name) || (o->alias && !strstr(usage, o->alias))) {
+                fprintf(stderr, "vvs %s: option %s is not in the usage text\n", cmd, o->name);
+                return -1;
+            }
+        }
+    return 0;
 }
 
 int cli_parse_reals(const char *s, vvs_real *out, int n)
@@ -225,6 +289,26 @@ int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_c
     return 0;
 }
 
+int cli_glob(const char *cmd, const char *pattern, vvs_file_list *l, char ***paths, int *n)
+{
+    char **np;
+    int32_t k, n0 = l->n;
+    diag d;
+    if (vvs_file_list_glob(l, pattern, &d) != VVS_OK) {
+        cli_error(cmd, "--images: %s", d.msg);
+        return -1;
+    }
+    np = realloc(*paths, ((size_t)*n + (size_t)(l->n - n0) + 1) * sizeof *np);
+    if (!np) {
+        cli_error(cmd, "out of memory");
+        return -1;
+    }
+    for (k = n0; k < l->n; k++)
+        np[(*n)++] = l->paths[k];
+    *paths = np;
+    return 0;
+}
+
 double cli_now_ms(void)
 {
     struct timespec ts;
@@ -232,39 +316,26 @@ double cli_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-static int cmp_real(const void *a, const void *b)
-{
-    vvs_real x = *(const vvs_real *)a, y = *(const vvs_real *)b;
-    return (x > y) - (x < y);
-}
-
 int32_t cli_flag_outliers(cli_view_result *v, int32_t n)
 {
-    vvs_real *rms;
-    int32_t i, m = 0, count = 0;
-    double med;
+    vvs_real *rms = calloc((size_t)(n > 0 ? n : 1) * 2, sizeof *rms);
+    int32_t *flags = calloc((size_t)(n > 0 ? n : 1) * 2, sizeof *flags);
+    int32_t i, count = 0;
     for (i = 0; i < n; i++)
         v[i].outlier = 0;
-    rms = malloc((size_t)(n > 0 ? n : 1) * sizeof *rms);
-    if (!rms)
-        return 0;
-    for (i = 0; i < n; i++)
-        if (v[i].has_pose)
-            rms[m++] = v[i].err.rms_px;
-    if (m < 3) { /* no meaningful median */
-        free(rms);
-        return 0;
-    }
-    qsort(rms, (size_t)m, sizeof *rms, cmp_real);
-    med = m % 2 ? (double)rms[m / 2] : 0.5 * ((double)rms[m / 2 - 1] + (double)rms[m / 2]);
-    free(rms);
-    for (i = 0; i < n; i++) {
-        double r = (double)v[i].err.rms_px;
-        if (v[i].has_pose && r > CLI_OUTLIER_RATIO * med && r > CLI_OUTLIER_MIN_PX) {
-            v[i].outlier = 1;
-            count++;
+    if (rms && flags) {
+        for (i = 0; i < n; i++) {
+            rms[i] = v[i].err.rms_px;
+            flags[n + i] = v[i].has_pose;
         }
+        if (vvs_flag_outliers(rms, flags + n, n, NULL, rms + n, (size_t)n, flags, &count) !=
+            VVS_OK)
+            count = 0;
+        for (i = 0; i < n && count > 0; i++)
+            v[i].outlier = flags[i];
     }
+    free(rms);
+    free(flags);
     return count;
 }
 

@@ -13,21 +13,22 @@
  * px,py,u0,v0: those start the intrinsics (distortion at zero), each view
  * starts from its guess line or, without one, from vvs_pose_estimate under
  * the given intrinsics, then vvs_calib_solve.  Views whose RMS error is far
- * above the others' are flagged (cli_flag_outliers) and, with
+ * above the others' are flagged (vvs_flag_outliers) and, with
  * --drop-outliers, left out of a second solve.
  */
 #include "cli.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "camfile.h"
-#include "collect.h"
-#include "image_io.h"
 #include "scene.h"
 #include "source.h"
 #include "targetspec.h"
+#include "vvs/calib_start.h"
+#include "vvs/host/collect.h"
 
 static const char usage_head[] =
     "usage: vvs calibrate --points FILE [options]\n"
@@ -79,490 +80,544 @@ static const char usage_tail[] =
     "Exit status: 0 success, 1 the solver failed (report still printed, no file\n"
     "written), 2 bad arguments or input (message on stderr).\n";
 
-static void print_usage(void)
-{
-    fputs(usage_head, stdout);
-    fputs(src_usage, stdout);
-    fputs(usage_tail, stdout);
-}
+/* The arguments as given. */
+typedef struct calib_args {
+    const char *points, *model, *fix, *intr, *max_iter, *output, *target;
+    const char *frames, *max_frames, *min_move, *camera;
+    int json, tie, drop;
+    src_args src;
+} calib_args;
 
-/* One solve over the views with use[i] set (all when use is NULL);
- * results for those views in poses / vrep.  errbuf receives a message on
- * failure. */
-static vvs_err solve(const pts_set *ps, const char *points, const vvs_view *all, const int *use,
-                     int intr, const vvs_camera *cam0, const vvs_solve_opts *opts, vvs_camera *cam,
-                     vvs_pose *poses, vvs_view_report *vrep, vvs_report *rep, vvs_real *work,
-                     size_t work_len, char *errbuf, size_t errcap)
-{
-    vvs_view *views = malloc((size_t)ps->nviews * sizeof *views);
-    vvs_pose *vp = malloc((size_t)ps->nviews * sizeof *vp);
-    vvs_view_report *vr = malloc((size_t)ps->nviews * sizeof *vr);
-    int32_t i, m = 0;
-    vvs_err rc = VVS_OK;
-    if (!views || !vp || !vr) {
-        free(views);
-        free(vp);
-        free(vr);
-        snprintf(errbuf, errcap, "out of memory");
-        return VVS_ERR_CAPACITY;
-    }
-    *cam = *cam0;
-    for (i = 0; i < ps->nviews; i++)
-        if (!use || use[i])
-            views[m++] = all[i];
-    memset(rep, 0, sizeof *rep);
-    if (intr) {
-        int32_t k = 0;
-        for (i = 0; i < ps->nviews && rc == VVS_OK; i++) {
-            if (use && !use[i])
-                continue;
-            if (ps->views[i].has_guess) {
-                vvs_pose_from_vec(ps->views[i].guess, &vp[k]);
-            } else {
-                rc = vvs_pose_estimate(cam, all[i].pts, all[i].n, NULL, &vp[k], NULL, NULL);
-                if (rc != VVS_OK) {
-                    if (ps->views[i].line > 0)
-                        snprintf(errbuf, errcap, "initial pose of view '%s' (%s:%d): %s",
-                                 ps->views[i].name, points, (int)ps->views[i].line,
-                                 vvs_strerror(rc));
-                    else
-                        snprintf(errbuf, errcap, "initial pose of view '%s': %s",
-                                 ps->views[i].name, vvs_strerror(rc));
-                }
-            }
-            k++;
-        }
-        if (rc == VVS_OK)
-            rc = vvs_calib_solve(cam, views, m, vp, opts, work, work_len, rep, vr);
-    } else {
-        rc = vvs_calibrate(cam, views, m, vp, opts, work, work_len, rep, vr);
-    }
-    if (rc != VVS_OK && errbuf[0] == '\0')
-        snprintf(errbuf, errcap, "calibration failed: %s", vvs_strerror(rc));
-    /* scatter the per-view results back to the full list */
-    m = 0;
-    for (i = 0; i < ps->nviews; i++)
-        if (!use || use[i]) {
-            poses[i] = vp[m];
-            vrep[i] = vr[m];
-            m++;
-        }
-    free(views);
-    free(vp);
-    free(vr);
-    return rc;
-}
+static const cli_option calib_options[] = {
+    {"--json", NULL, CLI_FLAG, offsetof(calib_args, json), NULL},
+    {"--tie-aspect", NULL, CLI_FLAG, offsetof(calib_args, tie), NULL},
+    {"--drop-outliers", NULL, CLI_FLAG, offsetof(calib_args, drop), NULL},
+    {"--points", NULL, CLI_VALUE, offsetof(calib_args, points), NULL},
+    {"--model", NULL, CLI_VALUE, offsetof(calib_args, model), NULL},
+    {"--fix", NULL, CLI_VALUE, offsetof(calib_args, fix), NULL},
+    {"--intrinsics", NULL, CLI_VALUE, offsetof(calib_args, intr), NULL},
+    {"--max-iter", NULL, CLI_VALUE, offsetof(calib_args, max_iter), NULL},
+    {"--output", "-o", CLI_VALUE, offsetof(calib_args, output), NULL},
+    {"--target", NULL, CLI_VALUE, offsetof(calib_args, target), NULL},
+    {"--frames", NULL, CLI_VALUE, offsetof(calib_args, frames), NULL},
+    {"--max-frames", NULL, CLI_VALUE, offsetof(calib_args, max_frames), NULL},
+    {"--min-move", NULL, CLI_VALUE, offsetof(calib_args, min_move), NULL},
+    {"--camera", NULL, CLI_VALUE, offsetof(calib_args, camera), NULL},
+};
 
-int cmd_calibrate(int argc, char **argv)
-{
-    const char *cmd = "calibrate";
-    const char *points = NULL, *model_spec = CLI_DEFAULT_MODEL, *fix_names = NULL;
-    const char *intr = NULL, *output = NULL, *max_iter_s = NULL, *target_s = NULL;
-    const char *frames_s = NULL, *max_frames_s = NULL, *min_move_s = NULL, *camera = NULL;
-    int json = 0, tie = 0, drop = 0, i, rc_exit = CLI_USAGE, nimages = 0, src_opened = 0;
-    char **images = NULL;
-    pts_set *ps = NULL;
+/* One run. */
+typedef struct calib_run {
+    const char *cmd;
+    calib_args a;
+    char **images;            /* IMAGE... then the files of --images */
+    int nimages;
+    vvs_file_list glob;
+    pts_set *ps;
     vvs_model model;
-    uint32_t fix = 0;
+    uint32_t fix;
     vvs_solve_opts opts;
     vvs_camera cam, cam0, truth_cam;
-    vvs_view *views = NULL;
-    vvs_pose *poses = NULL, *truth_poses = NULL;
-    vvs_view_report *vrep = NULL;
-    cli_view_result *vres = NULL;
-    cli_image_result *imres = NULL;
-    vvs_real *work = NULL;
+    vvs_view *views;
+    vvs_pose *poses, *truth_poses;
+    vvs_view_report *vrep;
+    cli_view_result *vres;
+    vvs_image_view_result *imres;
+    vvs_real *work;
     size_t work_len;
     vvs_report rep;
     FILE *report_to;
     vvs_err rc;
-    cli_result res;
     vvs_target target;
-    src_args sa;
-    src_config sc;
-    collect_stats cst;
-    int *use = NULL;
-    int32_t n_out = 0, n_drop = 0, has_truth = 0;
-    char errbuf[256] = "", spec[TARGETSPEC_MAX_LEN] = "", desc[256] = "";
+    vvs_collect_stats cst;
+    int *use;
+    int32_t n_out, n_drop, has_truth;
+    vvs_source src;
+    char errbuf[256], spec[TARGETSPEC_MAX_LEN], desc[256];
+} calib_run;
 
-    memset(&sa, 0, sizeof sa);
-    memset(&cst, 0, sizeof cst);
-    images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *images);
-    if (!images) {
-        cli_error(cmd, "out of memory");
+/* One solve over the views with use[i] set (all when use is NULL):
+ * from r->cam0 into *cam, the results of those views scattered into
+ * r->poses / r->vrep.  errbuf receives a message on failure. */
+static vvs_err solve(calib_run *r, const int *use, vvs_camera *cam, vvs_report *rep, char *errbuf,
+                     size_t errcap)
+{
+    const pts_set *ps = r->ps;
+    size_t nv = (size_t)ps->nviews;
+    vvs_view *views = malloc(nv * sizeof *views);
+    vvs_pose *vp = malloc(nv * sizeof *vp), *guess = malloc(nv * sizeof *guess);
+    vvs_view_report *vr = malloc(nv * sizeof *vr);
+    int32_t *has_guess = malloc(nv * sizeof *has_guess), *index = malloc(nv * sizeof *index);
+    int32_t i, m = 0, failed;
+    vvs_err rc = VVS_ERR_CAPACITY;
+    if (!views || !vp || !guess || !vr || !has_guess || !index) {
+        snprintf(errbuf, errcap, "out of memory");
+        goto out;
+    }
+    *cam = r->cam0;
+    for (i = 0; i < ps->nviews; i++)
+        if (!use || use[i]) {
+            views[m] = r->views[i];
+            has_guess[m] = ps->views[i].has_guess;
+            if (has_guess[m])
+                vvs_pose_from_vec(ps->views[i].guess, &guess[m]);
+            index[m++] = i;
+        }
+    memset(rep, 0, sizeof *rep);
+    if (r->a.intr) {
+        rc = vvs_calib_start_poses(cam, views, m, guess, has_guess, vp, &failed);
+        if (rc != VVS_OK) {
+            const pts_view *v = &ps->views[index[failed]];
+            if (v->line > 0)
+                snprintf(errbuf, errcap, "initial pose of view '%s' (%s:%d): %s", v->name,
+                         r->a.points, (int)v->line, vvs_strerror(rc));
+            else
+                snprintf(errbuf, errcap, "initial pose of view '%s': %s", v->name,
+                         vvs_strerror(rc));
+        }
+        if (rc == VVS_OK)
+            rc = vvs_calib_solve(cam, views, m, vp, &r->opts, r->work, r->work_len, rep, vr);
+    } else {
+        rc = vvs_calibrate(cam, views, m, vp, &r->opts, r->work, r->work_len, rep, vr);
+    }
+    if (rc != VVS_OK && errbuf[0] == '\0')
+        snprintf(errbuf, errcap, "calibration failed: %s", vvs_strerror(rc));
+    for (i = 0; i < m; i++) { /* scatter the per-view results back to the full list */
+        r->poses[index[i]] = vp[i];
+        r->vrep[index[i]] = vr[i];
+    }
+out:
+    free(views);
+    free(vp);
+    free(guess);
+    free(vr);
+    free(has_guess);
+    free(index);
+    return rc;
+}
+
+/* Parse argv: 0, CLI_PARSE_HELP or -1. */
+static int parse_args(calib_run *r, int argc, char **argv)
+{
+    cli_table tables[2] = {CLI_TABLE(calib_options, NULL), {NULL, 0, NULL}};
+    int p;
+    tables[0].args = &r->a;
+    tables[1] = src_table(&r->a.src);
+    r->a.model = CLI_DEFAULT_MODEL;
+    r->images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *r->images);
+    if (!r->images) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
+    }
+    p = cli_parse(r->cmd, argc, argv, tables, 2, r->images, &r->nimages);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage_head, stdout);
+        fputs(src_usage, stdout);
+        fputs(usage_tail, stdout);
+        if (cli_usage_check(r->cmd, usage_head, tables, 1) != 0 ||
+            cli_usage_check(r->cmd, src_usage, tables + 1, 1) != 0)
+            return -1;
+    }
+    return p;
+}
+
+/* The checks and settings that need no input: 0 or -1. */
+static int check_args(calib_run *r)
+{
+    const calib_args *a = &r->a;
+    if (!a->points && !a->target) {
+        cli_error(r->cmd, "--points FILE is required, or --target SPEC with images or a frame "
+                          "source (see vvs calibrate --help)");
+        return -1;
+    }
+    if (a->points && (a->target || r->nimages || a->src.nsources)) {
+        cli_error(r->cmd, "--points takes no images, --target or frame source");
+        return -1;
+    }
+    if (a->output && a->output[0] == '\0') {
+        cli_error(r->cmd, "-o needs a file name");
+        return -1;
+    }
+    r->report_to = cli_report_stream(r->cmd, a->output, NULL);
+    if (cli_parse_model(r->cmd, a->model, &r->model, &r->fix) != 0)
+        return -1;
+    if (a->fix && cli_parse_fix(r->cmd, a->fix, r->model, &r->fix) != 0)
+        return -1;
+    r->opts.fix = r->fix;
+    r->opts.tie_aspect = a->tie;
+    if (a->max_iter) {
+        long n;
+        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
+            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
+                      a->max_iter);
+            return -1;
+        }
+        r->opts.max_iter = (int32_t)n;
+    }
+    r->cam.model = r->model;
+    if (a->intr) {
+        vvs_real k[4];
+        if (cli_parse_reals(a->intr, k, 4) != 0 ||
+            vvs_camera_init(&r->cam, r->model, k[0], k[1], k[2], k[3]) != VVS_OK) {
+            cli_error(r->cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got "
+                              "'%s'", a->intr);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The synthetic source's camera and truth storage. */
+static int setup_synthetic(calib_run *r, src_config *sc, int32_t nviews)
+{
+    if (r->a.camera) {
+        if (cli_load_camera(r->cmd, r->a.camera, NULL, &r->truth_cam) != 0)
+            return -1;
+        if (r->truth_cam.width == 0) {
+            r->truth_cam.width = sc->c.width > 0 ? sc->c.width : 640;
+            r->truth_cam.height = sc->c.height > 0 ? sc->c.height : 480;
+        }
+    } else {
+        scene_opts so;
+        memset(&so, 0, sizeof so);
+        so.model = r->model;
+        so.fix = r->fix;
+        so.width = sc->c.width > 0 ? sc->c.width : 640;
+        so.height = sc->c.height > 0 ? sc->c.height : 480;
+        scene_truth_camera(&so, &r->truth_cam);
+    }
+    sc->c.synth.target = r->target;
+    sc->c.synth.cam = r->truth_cam;
+    r->has_truth = 1;
+    r->truth_poses = calloc((size_t)nviews, sizeof *r->truth_poses);
+    if (!r->truth_poses) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+/* --frames, --max-frames, the source: 0 or -1. */
+static int open_live(calib_run *r, vvs_collect_opts *co)
+{
+    src_config sc;
+    long nf;
+    if (r->nimages) {
+        cli_error(r->cmd, "give images or a frame source, not both");
+        return -1;
+    }
+    if (!r->a.frames || cli_parse_long(r->a.frames, 1, VVS_MAX_VIEWS, &nf) != 0) {
+        cli_error(r->cmd, "--frames N (views to collect, 1..%d) is required with a frame "
+                          "source", VVS_MAX_VIEWS);
+        return -1;
+    }
+    co->nviews = (int32_t)nf;
+    co->max_frames = 50 * nf;
+    if (r->a.max_frames && cli_parse_long(r->a.max_frames, 1, 100000000L, &co->max_frames) != 0) {
+        cli_error(r->cmd, "--max-frames: an integer in [1, 100000000], got '%s'",
+                  r->a.max_frames);
+        return -1;
+    }
+    src_config_init(&sc);
+    if (src_args_apply(r->cmd, &r->a.src, &sc) != 0)
+        return -1;
+    if (sc.kind == VVS_SOURCE_SYNTHETIC && setup_synthetic(r, &sc, co->nviews) != 0)
+        return -1;
+    return src_open(r->cmd, &sc, &r->src);
+}
+
+static void progress(void *user, int32_t kept, int32_t wanted, uint32_t sequence)
+{
+    fprintf(stderr, "vvs %s: view %d of %d from frame %lu\n", (const char *)user, (int)kept,
+            (int)wanted, (unsigned long)sequence);
+}
+
+/* Views collected from a frame source: 0, or the exit status. */
+static int collect_live(calib_run *r)
+{
+    static pts_set collected; /* large: one per run */
+    vvs_collect_opts co;
+    vvs_point *storage;
+    diag d;
+    memset(&co, 0, sizeof co);
+    if (open_live(r, &co) != 0)
+        return CLI_USAGE;
+    snprintf(r->desc, sizeof r->desc, "%s", r->src.desc);
+    co.min_move_px = 0.05 * sqrt((double)r->src.width * (double)r->src.width +
+                                 (double)r->src.height * (double)r->src.height);
+    if (r->a.min_move) {
+        vvs_real mm;
+        if (cli_parse_reals(r->a.min_move, &mm, 1) != 0 || mm < VVS_R(0.0)) {
+            cli_error(r->cmd, "--min-move: pixels >= 0, got '%s'", r->a.min_move);
+            return CLI_USAGE;
+        }
+        co.min_move_px = (double)mm;
+    }
+    co.timeout_ms = 2000;
+    co.progress = r->a.json ? NULL : progress;
+    co.user = (void *)(uintptr_t)r->cmd;
+    storage = malloc((size_t)co.nviews * (size_t)(r->target.rows * r->target.cols) *
+                     sizeof *storage);
+    if (!storage) {
+        cli_error(r->cmd, "out of memory");
         return CLI_USAGE;
     }
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            print_usage();
-            free(images);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-            continue;
-        }
-        if (strcmp(argv[i], "--tie-aspect") == 0) {
-            tie = 1;
-            continue;
-        }
-        if (strcmp(argv[i], "--drop-outliers") == 0) {
-            drop = 1;
-            continue;
-        }
-        if ((r = src_parse_arg(argc, argv, &i, cmd, &sa)) != 0) {
-            if (r < 0)
-                goto out;
-            continue;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            goto out;                                                                              \
-        var = v;                                                                                   \
-        continue;                                                                                  \
+    pts_init(&collected, storage, co.nviews * r->target.rows * r->target.cols);
+    r->ps = &collected;
+    if (vvs_collect_views(&r->src, &r->target, &co, &collected, r->truth_poses, &r->cst, &d) !=
+        VVS_OK) {
+        cli_error(r->cmd, "%s", d.msg);
+        return CLI_USAGE;
     }
-        OPT("--points", points)
-        OPT("--model", model_spec)
-        OPT("--fix", fix_names)
-        OPT("--intrinsics", intr)
-        OPT("--max-iter", max_iter_s)
-        OPT("--output", output)
-        OPT("-o", output)
-        OPT("--target", target_s)
-        OPT("--frames", frames_s)
-        OPT("--max-frames", max_frames_s)
-        OPT("--min-move", min_move_s)
-        OPT("--camera", camera)
-#undef OPT
-        if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error(cmd, "unknown argument '%s' (see vvs calibrate --help)", argv[i]);
-            goto out;
-        }
-        images[nimages++] = argv[i];
+    vvs_source_close(&r->src);
+    if (collected.nviews < co.nviews)
+        fprintf(stderr, "vvs %s: only %d of %d views after %ld frames (%ld without the "
+                        "target, %ld near duplicates)\n",
+                r->cmd, (int)collected.nviews, (int)co.nviews, r->cst.frames, r->cst.not_found,
+                r->cst.duplicates);
+    if (collected.nviews == 0) {
+        cli_error(r->cmd, "no view of the target in %ld frames", r->cst.frames);
+        return CLI_SOLVE_FAILED;
     }
-    if (!points && !target_s) {
-        cli_error(cmd, "--points FILE is required, or --target SPEC with images or a frame "
-                       "source (see vvs calibrate --help)");
-        goto out;
-    }
-    if (points && (target_s || nimages || sa.nsources)) {
-        cli_error(cmd, "--points takes no images, --target or frame source");
-        goto out;
-    }
-    if (output && output[0] == '\0') {
-        cli_error(cmd, "-o needs a file name");
-        goto out;
-    }
-    report_to = cli_report_stream(cmd, output, NULL);
-    if (cli_parse_model(cmd, model_spec, &model, &fix) != 0)
-        goto out;
-    if (fix_names && cli_parse_fix(cmd, fix_names, model, &fix) != 0)
-        goto out;
-    memset(&opts, 0, sizeof opts);
-    opts.fix = fix;
-    opts.tie_aspect = tie;
-    if (max_iter_s) {
-        long n;
-        if (cli_parse_long(max_iter_s, 1, 1000000, &n) != 0) {
-            cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", max_iter_s);
-            goto out;
-        }
-        opts.max_iter = (int32_t)n;
-    }
-    memset(&cam, 0, sizeof cam);
-    cam.model = model;
-    if (intr) {
-        vvs_real k[4];
-        if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, model, k[0], k[1], k[2], k[3]) != VVS_OK) {
-            cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
-                      intr);
-            goto out;
-        }
-    }
+    return 0;
+}
 
-    if (points) {
-        if (cli_load_points(cmd, points, &ps) != 0)
-            goto out;
-    } else {
-        int live = sa.nsources > 0 && sa.kind != SRC_IMAGES;
-        if (cli_parse_target(cmd, target_s, &target) != 0)
-            goto out;
-        targetspec_format(&target, spec, sizeof spec);
-        if (camera && !(live && sa.kind == SRC_SYNTHETIC)) {
-            cli_error(cmd, "--camera is for --synthetic only (the camera to render with)");
-            goto out;
-        }
-        if (live) {
-            collect_opts co;
-            long nf;
-            memset(&co, 0, sizeof co);
-            if (nimages) {
-                cli_error(cmd, "give images or a frame source, not both");
-                goto out;
-            }
-            if (!frames_s || cli_parse_long(frames_s, 1, VVS_MAX_VIEWS, &nf) != 0) {
-                cli_error(cmd, "--frames N (views to collect, 1..%d) is required with a frame "
-                               "source",
-                          VVS_MAX_VIEWS);
-                goto out;
-            }
-            co.nviews = (int32_t)nf;
-            co.max_frames = 50 * nf;
-            if (max_frames_s && cli_parse_long(max_frames_s, 1, 100000000L, &co.max_frames) != 0) {
-                cli_error(cmd, "--max-frames: an integer in [1, 100000000], got '%s'",
-                          max_frames_s);
-                goto out;
-            }
-            memset(&sc, 0, sizeof sc);
-            sc.kind = SRC_SYNTHETIC;
-            sc.render.noise_sigma = VVS_R(2.0);
-            sc.render.blur_sigma = VVS_R(0.7);
-            sc.render.seed = 1;
-            if (src_args_apply(cmd, &sa, &sc) != 0)
-                goto out;
-            if (sc.kind == SRC_SYNTHETIC) {
-                if (camera) {
-                    if (cli_load_camera(cmd, camera, NULL, &truth_cam) != 0)
-                        goto out;
-                    if (truth_cam.width == 0) {
-                        truth_cam.width = sc.width > 0 ? sc.width : 640;
-                        truth_cam.height = sc.height > 0 ? sc.height : 480;
-                    }
-                } else {
-                    scene_opts so;
-                    memset(&so, 0, sizeof so);
-                    so.model = model;
-                    so.fix = fix;
-                    so.width = sc.width > 0 ? sc.width : 640;
-                    so.height = sc.height > 0 ? sc.height : 480;
-                    scene_truth_camera(&so, &truth_cam);
-                }
-                sc.target = target;
-                sc.cam = truth_cam;
-                has_truth = 1;
-                truth_poses = calloc((size_t)co.nviews, sizeof *truth_poses);
-                if (!truth_poses) {
-                    cli_error(cmd, "out of memory");
-                    goto out;
-                }
-            }
-            if (src_open(cmd, &sc, desc, sizeof desc) != 0)
-                goto out;
-            src_opened = 1;
-            {
-                int32_t w, h;
-                double diag_px;
-                src_size(&w, &h);
-                diag_px = sqrt((double)w * (double)w + (double)h * (double)h);
-                co.min_move_px = 0.05 * diag_px;
-            }
-            if (min_move_s) {
-                vvs_real mm;
-                if (cli_parse_reals(min_move_s, &mm, 1) != 0 || mm < VVS_R(0.0)) {
-                    cli_error(cmd, "--min-move: pixels >= 0, got '%s'", min_move_s);
-                    goto out;
-                }
-                co.min_move_px = (double)mm;
-            }
-            co.timeout_ms = 2000;
-            co.progress = !json;
-            if (cli_collect_views(cmd, &target, &co, &ps, &cst, truth_poses) != 0)
-                goto out;
-            src_close();
-            src_opened = 0;
-            if (ps->nviews < co.nviews)
-                fprintf(stderr, "vvs %s: only %d of %d views after %ld frames (%ld without the "
-                                "target, %ld near duplicates)\n",
-                        cmd, (int)ps->nviews, (int)co.nviews, cst.frames, cst.not_found,
-                        cst.duplicates);
-            if (ps->nviews == 0) {
-                cli_error(cmd, "no view of the target in %ld frames", cst.frames);
-                rc_exit = CLI_SOLVE_FAILED;
-                goto out;
-            }
-        } else {
-            if (frames_s || max_frames_s || min_move_s) {
-                cli_error(cmd, "--frames, --max-frames and --min-move need a frame source "
-                               "(--synthetic, --device, --libcamera)");
-                goto out;
-            }
-            if (sa.nsources && sa.kind == SRC_IMAGES) {
-                /* --images GLOB: the files it matches, after the others */
-                src_config gc;
-                memset(&gc, 0, sizeof gc);
-                if (src_args_apply(cmd, &sa, &gc) != 0 || src_glob(cmd, sa.name, &images, &nimages) != 0)
-                    goto out;
-            }
-            if (nimages == 0) {
-                cli_error(cmd, "--target needs images (IMAGE... or --images GLOB) or a frame "
-                               "source with --frames N");
-                goto out;
-            }
-            imres = calloc((size_t)nimages, sizeof *imres);
-            if (!imres) {
-                cli_error(cmd, "out of memory");
-                goto out;
-            }
-            if (cli_detect_images(cmd, &target, images, nimages, &ps, imres) != 0)
-                goto out;
-            if (ps->nviews == 0) {
-                cli_error(cmd, "the target was found in none of the %d images", nimages);
-                if (!json)
-                    cli_print_images(stderr, imres, nimages);
-                rc_exit = CLI_SOLVE_FAILED;
-                goto out;
-            }
-        }
+/* Views detected in image files: 0, or the exit status. */
+static int detect_files(calib_run *r)
+{
+    if (r->a.frames || r->a.max_frames || r->a.min_move) {
+        cli_error(r->cmd, "--frames, --max-frames and --min-move need a frame source "
+                          "(--synthetic, --device, --libcamera)");
+        return CLI_USAGE;
     }
-    cam.width = ps->width;
-    cam.height = ps->height;
+    if (r->a.src.nsources && r->a.src.kind == VVS_SOURCE_FILES) {
+        /* --images GLOB: the files it matches, after the others */
+        src_config gc;
+        memset(&gc, 0, sizeof gc);
+        if (src_args_apply(r->cmd, &r->a.src, &gc) != 0 ||
+            cli_glob(r->cmd, r->a.src.name, &r->glob, &r->images, &r->nimages) != 0)
+            return CLI_USAGE;
+    }
+    if (r->nimages == 0) {
+        cli_error(r->cmd, "--target needs images (IMAGE... or --images GLOB) or a frame "
+                          "source with --frames N");
+        return CLI_USAGE;
+    }
+    r->imres = calloc((size_t)r->nimages, sizeof *r->imres);
+    if (!r->imres) {
+        cli_error(r->cmd, "out of memory");
+        return CLI_USAGE;
+    }
+    if (cli_detect_images(r->cmd, &r->target, r->images, r->nimages, &r->ps, r->imres) != 0)
+        return CLI_USAGE;
+    if (r->ps->nviews == 0) {
+        cli_error(r->cmd, "the target was found in none of the %d images", r->nimages);
+        if (!r->a.json)
+            cli_print_images(stderr, r->imres, r->nimages);
+        return CLI_SOLVE_FAILED;
+    }
+    return 0;
+}
 
-    views = calloc((size_t)ps->nviews, sizeof *views);
-    poses = calloc((size_t)ps->nviews, sizeof *poses);
-    vrep = calloc((size_t)ps->nviews, sizeof *vrep);
-    vres = calloc((size_t)ps->nviews, sizeof *vres);
-    use = calloc((size_t)ps->nviews, sizeof *use);
-    work_len = VVS_CALIB_WORK_LEN(ps->nviews);
-    work = calloc(work_len, sizeof *work);
-    if (!views || !poses || !vrep || !vres || !work || !use) {
-        cli_error(cmd, "out of memory");
-        rc_exit = CLI_USAGE;
-        goto out;
+/* The views, from whichever input: 0, or the exit status. */
+static int load_views(calib_run *r)
+{
+    int live = r->a.src.nsources > 0 && r->a.src.kind != VVS_SOURCE_FILES;
+    if (r->a.points)
+        return cli_load_points(r->cmd, r->a.points, &r->ps) != 0 ? CLI_USAGE : 0;
+    if (cli_parse_target(r->cmd, r->a.target, &r->target) != 0)
+        return CLI_USAGE;
+    targetspec_format(&r->target, r->spec, sizeof r->spec);
+    if (r->a.camera && !(live && r->a.src.kind == VVS_SOURCE_SYNTHETIC)) {
+        cli_error(r->cmd, "--camera is for --synthetic only (the camera to render with)");
+        return CLI_USAGE;
     }
-    for (i = 0; i < ps->nviews; i++) {
-        views[i].pts = ps->pts + ps->views[i].first;
-        views[i].n = ps->views[i].n;
-    }
-    cam0 = cam;
-    rc = solve(ps, points, views, NULL, intr != NULL, &cam0, &opts, &cam, poses, vrep, &rep, work,
-               work_len, errbuf, sizeof errbuf);
+    return live ? collect_live(r) : detect_files(r);
+}
 
-    /* per-view results, outliers */
-    for (i = 0; i < ps->nviews; i++) {
-        cli_view_result *v = &vres[i];
-        v->name = ps->views[i].name;
-        v->status = rc;
-        v->ambiguity = VVS_R(-1.0);
-        /* On failure the solver leaves the poses untouched: nothing to show. */
-        v->has_pose = rc == VVS_OK && vvs_pose_to_vec(&poses[i], v->pose) == VVS_OK;
-        v->err = vrep[i].err;
-        v->err.n = views[i].n;
-        memcpy(v->stddev_pose, vrep[i].stddev_pose, sizeof v->stddev_pose);
+/* The per-run arrays over the views: 0 or -1. */
+static int alloc_views(calib_run *r)
+{
+    size_t n = (size_t)r->ps->nviews;
+    int32_t i;
+    r->views = calloc(n, sizeof *r->views);
+    r->poses = calloc(n, sizeof *r->poses);
+    r->vrep = calloc(n, sizeof *r->vrep);
+    r->vres = calloc(n, sizeof *r->vres);
+    r->use = calloc(n, sizeof *r->use);
+    r->work_len = VVS_CALIB_WORK_LEN(r->ps->nviews);
+    r->work = calloc(r->work_len, sizeof *r->work);
+    if (!r->views || !r->poses || !r->vrep || !r->vres || !r->work || !r->use) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
     }
-    if (rc == VVS_OK)
-        n_out = cli_flag_outliers(vres, ps->nviews);
-    if (rc == VVS_OK && drop && n_out > 0) {
-        vvs_err rc2;
-        char err2[256] = "";
-        vvs_camera cam2;
-        vvs_report rep2;
-        for (i = 0; i < ps->nviews; i++)
-            use[i] = !vres[i].outlier;
-        rc2 = solve(ps, points, views, use, intr != NULL, &cam0, &opts, &cam2, poses, vrep, &rep2,
-                    work, work_len, err2, sizeof err2);
-        if (rc2 != VVS_OK)
-            snprintf(errbuf, sizeof errbuf, "calibration without the %d outlier view%s failed: %s",
-                     (int)n_out, n_out == 1 ? "" : "s", vvs_strerror(rc2));
-        rc = rc2;
-        cam = cam2;
-        rep = rep2;
-        for (i = 0; i < ps->nviews; i++) {
-            cli_view_result *v = &vres[i];
-            v->status = rc;
-            v->first_rms_px = v->err.rms_px;
-            if (!use[i]) {
-                v->dropped = 1;
-                v->has_pose = 0;
-                n_drop++;
-                continue;
-            }
-            v->has_pose = rc == VVS_OK && vvs_pose_to_vec(&poses[i], v->pose) == VVS_OK;
-            v->err = vrep[i].err;
-            v->err.n = views[i].n;
-            memcpy(v->stddev_pose, vrep[i].stddev_pose, sizeof v->stddev_pose);
+    for (i = 0; i < r->ps->nviews; i++) {
+        r->views[i].pts = r->ps->pts + r->ps->views[i].first;
+        r->views[i].n = r->ps->views[i].n;
+    }
+    return 0;
+}
+
+/* View i's printed result from the last solve. */
+static void view_result(calib_run *r, int32_t i)
+{
+    cli_view_result *v = &r->vres[i];
+    /* On failure the solver leaves the poses untouched: nothing to show. */
+    v->has_pose = r->rc == VVS_OK && vvs_pose_to_vec(&r->poses[i], v->pose) == VVS_OK;
+    v->err = r->vrep[i].err;
+    v->err.n = r->views[i].n;
+    memcpy(v->stddev_pose, r->vrep[i].stddev_pose, sizeof v->stddev_pose);
+}
+
+/* --drop-outliers: solve again without the views flagged. */
+static void drop_outliers(calib_run *r)
+{
+    vvs_err rc2;
+    char err2[256] = "";
+    vvs_camera cam2;
+    vvs_report rep2;
+    int32_t i;
+    for (i = 0; i < r->ps->nviews; i++)
+        r->use[i] = !r->vres[i].outlier;
+    rc2 = solve(r, r->use, &cam2, &rep2, err2, sizeof err2);
+    if (rc2 != VVS_OK)
+        snprintf(r->errbuf, sizeof r->errbuf, "calibration without the %d outlier view%s failed: %s",
+                 (int)r->n_out, r->n_out == 1 ? "" : "s", vvs_strerror(rc2));
+    r->rc = rc2;
+    r->cam = cam2;
+    r->rep = rep2;
+    for (i = 0; i < r->ps->nviews; i++) {
+        cli_view_result *v = &r->vres[i];
+        v->status = r->rc;
+        v->first_rms_px = v->err.rms_px;
+        if (!r->use[i]) {
+            v->dropped = 1;
+            v->has_pose = 0;
+            r->n_drop++;
+            continue;
         }
+        view_result(r, i);
     }
-    if (has_truth && truth_poses)
-        for (i = 0; i < ps->nviews; i++)
-            if (vres[i].has_pose) {
+}
+
+/* Solve, flag outliers, maybe solve again, compare with the truth. */
+static void solve_all(calib_run *r)
+{
+    int32_t i;
+    r->cam.width = r->ps->width;
+    r->cam.height = r->ps->height;
+    r->cam0 = r->cam;
+    r->rc = solve(r, NULL, &r->cam, &r->rep, r->errbuf, sizeof r->errbuf);
+    for (i = 0; i < r->ps->nviews; i++) {
+        r->vres[i].name = r->ps->views[i].name;
+        r->vres[i].status = r->rc;
+        r->vres[i].ambiguity = VVS_R(-1.0);
+        view_result(r, i);
+    }
+    if (r->rc == VVS_OK)
+        r->n_out = cli_flag_outliers(r->vres, r->ps->nviews);
+    if (r->rc == VVS_OK && r->a.drop && r->n_out > 0)
+        drop_outliers(r);
+    if (r->has_truth && r->truth_poses)
+        for (i = 0; i < r->ps->nviews; i++)
+            if (r->vres[i].has_pose) {
                 vvs_real a, d;
-                vvs_pose_distance(&poses[i], &truth_poses[i], &a, &d);
-                vres[i].has_truth = 1;
-                vres[i].truth_rot_deg = a * VVS_R(57.29577951308232);
-                vres[i].truth_trans_mm = d * VVS_R(1000.0);
+                vvs_pose_distance(&r->poses[i], &r->truth_poses[i], &a, &d);
+                r->vres[i].has_truth = 1;
+                r->vres[i].truth_rot_deg = a * VVS_R(57.29577951308232);
+                r->vres[i].truth_trans_mm = d * VVS_R(1000.0);
             }
+}
 
-    /* Only a trusted result is written. */
-    if (rc == VVS_OK && output) {
+/* Write the camera (trusted results only) and print the report: the exit
+ * status. */
+static int report(calib_run *r)
+{
+    cli_result res;
+    int32_t i;
+    if (r->rc == VVS_OK && r->a.output) {
         diag d;
-        if (camfile_write_file(output, &cam, (double)rep.err.rms_px, &d) != VVS_OK) {
-            cli_diag(cmd, output, &d);
-            rc_exit = CLI_USAGE;
-            goto out;
+        if (camfile_write_file(r->a.output, &r->cam, (double)r->rep.err.rms_px, &d) != VVS_OK) {
+            cli_diag(r->cmd, r->a.output, &d);
+            return CLI_USAGE;
         }
     }
-
     memset(&res, 0, sizeof res);
-    res.command = cmd;
-    res.status = rc;
-    res.error = errbuf[0] ? errbuf : NULL;
-    res.cam = cam;
-    res.fix = fix;
+    res.command = r->cmd;
+    res.status = r->rc;
+    res.error = r->errbuf[0] ? r->errbuf : NULL;
+    res.cam = r->cam;
+    res.fix = r->fix;
     res.estimated = 1;
-    res.iterations = rep.iterations;
-    res.termination = rep.termination;
-    res.err = rep.err;
-    res.n_points = ps->npts;
-    res.sigma_px = rep.sigma_px;
-    res.cond = rep.cond;
-    res.initial_mean_px = rep.initial_mean_px;
-    memcpy(res.stddev_p, rep.stddev_p, sizeof res.stddev_p);
-    res.output = rc == VVS_OK ? output : NULL;
-    res.nviews = ps->nviews;
-    res.views = vres;
-    res.target = spec[0] ? spec : NULL;
-    res.nimages = imres ? nimages : 0;
-    res.images = imres;
-    res.source = desc[0] ? desc : NULL;
-    res.frames_seen = (int32_t)cst.frames;
-    res.n_outliers = n_out;
-    res.n_dropped = n_drop;
-    res.truth = has_truth ? &truth_cam : NULL;
-    if (n_drop > 0) {
-        /* the points of the final solve */
+    res.iterations = r->rep.iterations;
+    res.termination = r->rep.termination;
+    res.err = r->rep.err;
+    res.n_points = r->ps->npts;
+    res.sigma_px = r->rep.sigma_px;
+    res.cond = r->rep.cond;
+    res.initial_mean_px = r->rep.initial_mean_px;
+    memcpy(res.stddev_p, r->rep.stddev_p, sizeof res.stddev_p);
+    res.output = r->rc == VVS_OK ? r->a.output : NULL;
+    res.nviews = r->ps->nviews;
+    res.views = r->vres;
+    res.target = r->spec[0] ? r->spec : NULL;
+    res.nimages = r->imres ? r->nimages : 0;
+    res.images = r->imres;
+    res.source = r->desc[0] ? r->desc : NULL;
+    res.frames_seen = (int32_t)r->cst.frames;
+    res.n_outliers = r->n_out;
+    res.n_dropped = r->n_drop;
+    res.truth = r->has_truth ? &r->truth_cam : NULL;
+    if (r->n_drop > 0) { /* the points of the final solve */
         res.n_points = 0;
-        for (i = 0; i < ps->nviews; i++)
-            if (use[i])
-                res.n_points += views[i].n;
+        for (i = 0; i < r->ps->nviews; i++)
+            if (r->use[i])
+                res.n_points += r->views[i].n;
     }
-    if (rc != VVS_OK)
-        cli_error(cmd, "%s", errbuf);
-    if (json) {
-        if (cli_print_json(report_to, &res) != 0) {
-            cli_error(cmd, "writing the JSON output failed");
-            rc_exit = CLI_USAGE;
-            goto out;
+    if (r->rc != VVS_OK)
+        cli_error(r->cmd, "%s", r->errbuf);
+    if (r->a.json) {
+        if (cli_print_json(r->report_to, &res) != 0) {
+            cli_error(r->cmd, "writing the JSON output failed");
+            return CLI_USAGE;
         }
     } else {
-        cli_print_human(report_to, &res);
+        cli_print_human(r->report_to, &res);
     }
-    rc_exit = rc == VVS_OK ? CLI_OK : CLI_SOLVE_FAILED;
-out:
-    if (src_opened)
-        src_close();
-    src_glob_free();
-    free(images);
-    free(imres);
-    free(views);
-    free(poses);
-    free(truth_poses);
-    free(vrep);
-    free(vres);
-    free(use);
-    free(work);
-    return rc_exit;
+    return r->rc == VVS_OK ? CLI_OK : CLI_SOLVE_FAILED;
+}
+
+static int run(calib_run *r, int argc, char **argv)
+{
+    int p = parse_args(r, argc, argv), rc;
+    if (p != CLI_PARSE_OK)
+        return p == CLI_PARSE_HELP ? CLI_OK : CLI_USAGE;
+    if (check_args(r) != 0)
+        return CLI_USAGE;
+    if ((rc = load_views(r)) != 0)
+        return rc;
+    if (alloc_views(r) != 0)
+        return CLI_USAGE;
+    solve_all(r);
+    return report(r);
+}
+
+int cmd_calibrate(int argc, char **argv)
+{
+    static calib_run r; /* large (the frame source's port contexts): one per run */
+    int rc;
+    memset(&r, 0, sizeof r);
+    r.cmd = "calibrate";
+    rc = run(&r, argc, argv);
+    vvs_source_close(&r.src);
+    vvs_file_list_free(&r.glob);
+    free(r.images);
+    free(r.imres);
+    free(r.views);
+    free(r.poses);
+    free(r.truth_poses);
+    free(r.vrep);
+    free(r.vres);
+    free(r.use);
+    free(r.work);
+    return rc;
 }

@@ -13,6 +13,7 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -110,54 +111,29 @@ static void print_solver(const vvs_report *rep)
            (double)rep->err.rms_px, (double)rep->err.max_px, (double)rep->sigma_px);
 }
 
-int cmd_demo(int argc, char **argv)
+/* 1. multi-view calibration: *cam from the views of scene o (truth *truth,
+ * poses poses_true).  0, or the exit status on failure. */
+static int demo_calibrate(uint64_t seed, scene_opts *o, vvs_camera *truth, vvs_camera *cam,
+                          vvs_pose *poses_true, int *ok)
 {
-    scene_opts o;
-    vvs_camera truth, cam;
-    vvs_pose poses_true[DEMO_VIEWS + 1], poses[DEMO_VIEWS];
+    vvs_pose poses[DEMO_VIEWS];
     vvs_view views[DEMO_VIEWS];
     vvs_view_report vrep[DEMO_VIEWS];
     vvs_solve_opts opts;
     vvs_report rep;
     vvs_err rc;
     int32_t i;
-    int ok = 1;
-    uint64_t seed = 2001;
-
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            return CLI_OK;
-        }
-        if ((r = cli_opt(argc, argv, &i, "demo", "--seed", &v)) != 0) {
-            long n;
-            if (r < 0)
-                return CLI_USAGE;
-            if (cli_parse_long(v, 0, 2147483647L, &n) != 0) {
-                cli_error("demo", "--seed: an integer in [0, 2147483647], got '%s'", v);
-                return CLI_USAGE;
-            }
-            seed = (uint64_t)n;
-            continue;
-        }
-        cli_error("demo", "unknown argument '%s' (see vvs demo --help)", argv[i]);
-        return CLI_USAGE;
-    }
-
-    /* --- 1. multi-view calibration ------------------------------------- */
-    memset(&o, 0, sizeof o);
-    o.model = VVS_MODEL_BROWN;
-    o.fix = 1u << VVS_P_K3; /* brown:k1k2p1p2, the tool's default */
-    o.nviews = DEMO_VIEWS;
-    o.noise_px = 0.2;
-    o.seed = seed;
-    o.width = 640;
-    o.height = 480;
-    scene_truth_camera(&o, &truth);
+    memset(o, 0, sizeof *o);
+    o->model = VVS_MODEL_BROWN;
+    o->fix = 1u << VVS_P_K3; /* brown:k1k2p1p2, the tool's default */
+    o->nviews = DEMO_VIEWS;
+    o->noise_px = 0.2;
+    o->seed = seed;
+    o->width = 640;
+    o->height = 480;
+    scene_truth_camera(o, truth);
     pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
-    rc = scene_make(&o, &truth, &g_set, poses_true, NULL);
+    rc = scene_make(o, truth, &g_set, poses_true, NULL);
     if (rc != VVS_OK) {
         cli_error("demo", "making the synthetic views failed: %s", vvs_strerror(rc));
         return CLI_SOLVE_FAILED;
@@ -171,13 +147,13 @@ int cmd_demo(int argc, char **argv)
         views[i].pts = g_set.pts + g_set.views[i].first;
         views[i].n = g_set.views[i].n;
     }
-    memset(&cam, 0, sizeof cam);
-    cam.model = VVS_MODEL_BROWN;
-    cam.width = o.width;
-    cam.height = o.height;
+    memset(cam, 0, sizeof *cam);
+    cam->model = VVS_MODEL_BROWN;
+    cam->width = o->width;
+    cam->height = o->height;
     memset(&opts, 0, sizeof opts);
-    opts.fix = o.fix;
-    rc = vvs_calibrate(&cam, views, DEMO_VIEWS, poses, &opts, g_work,
+    opts.fix = o->fix;
+    rc = vvs_calibrate(cam, views, DEMO_VIEWS, poses, &opts, g_work,
                        sizeof g_work / sizeof g_work[0], &rep, vrep);
     if (rc != VVS_OK) {
         printf("  calibration FAILED: %s\n", vvs_strerror(rc));
@@ -185,12 +161,12 @@ int cmd_demo(int argc, char **argv)
         return CLI_SOLVE_FAILED;
     }
     print_solver(&rep);
-    check(&ok, (double)rep.err.rms_px < BOUND_RMS_PX);
-    print_params(&truth, &cam, &rep, opts.fix);
-    intrinsics_ok(&truth, &cam, &ok);
+    check(ok, (double)rep.err.rms_px < BOUND_RMS_PX);
+    print_params(truth, cam, &rep, opts.fix);
+    intrinsics_ok(truth, cam, ok);
     {
-        double ke = fabs((double)cam.p[VVS_P_K1] - (double)truth.p[VVS_P_K1]);
-        int pass = check(&ok, ke < BOUND_K1);
+        double ke = fabs((double)cam->p[VVS_P_K1] - (double)truth->p[VVS_P_K1]);
+        int pass = check(ok, ke < BOUND_K1);
         printf("  k1 error %.4f  [%s: < %.2f]\n", ke, pass ? "ok" : "FAIL", BOUND_K1);
     }
     {
@@ -207,72 +183,124 @@ int cmd_demo(int argc, char **argv)
         printf("  view poses: worst rotation error %.4f deg, worst translation error %.3f mm\n",
                worst_a * 180.0 / 3.14159265358979323846, worst_t * 1000.0);
     }
+    return 0;
+}
 
-    /* --- 2. pose of a new view with the calibrated camera --------------- */
-    {
-        static vvs_vec3 obj[SCENE_MAX_OBJ];
-        static vvs_point pts[SCENE_MAX_OBJ];
-        vvs_pose est;
-        vvs_real amb = VVS_R(0.0);
-        synth_rng rng;
-        int32_t nobj = scene_target(&o, obj, SCENE_MAX_OBJ);
-        printf("\n2. Pose: a new view (tilt 30 deg), no initial guess, calibrated camera\n");
-        synth_seed(&rng, seed + 1);
-        rc = scene_view_pose(&o, &truth, obj, nobj, 0, 1, 30.0, 200.0, 5.0, &poses_true[DEMO_VIEWS]);
-        if (rc == VVS_OK)
-            rc = synth_observe(&truth, &poses_true[DEMO_VIEWS], obj, nobj, 0.2, &rng, pts);
-        if (rc == VVS_OK)
-            rc = vvs_pose_estimate(&cam, pts, nobj, NULL, &est, &rep, &amb);
-        if (rc != VVS_OK) {
-            printf("  pose FAILED: %s\n", vvs_strerror(rc));
-            return CLI_SOLVE_FAILED;
-        }
-        printf("  solver: %s after %d iterations; rms %.4f px; planar ambiguity %.3f\n",
-               cli_term_name(rep.termination), (int)rep.iterations, (double)rep.err.rms_px,
-               (double)amb);
-        pose_report("estimate", &poses_true[DEMO_VIEWS], &est, &ok);
+/* 2. pose of a new view with the calibrated camera.  0 or the exit status. */
+static int demo_pose(uint64_t seed, const scene_opts *o, const vvs_camera *truth,
+                     const vvs_camera *cam, vvs_pose *pose_true, int *ok)
+{
+    static vvs_vec3 obj[SCENE_MAX_OBJ];
+    static vvs_point pts[SCENE_MAX_OBJ];
+    vvs_pose est;
+    vvs_real amb = VVS_R(0.0);
+    vvs_report rep;
+    synth_rng rng;
+    vvs_err rc;
+    int32_t nobj = scene_target(o, obj, SCENE_MAX_OBJ);
+    printf("\n2. Pose: a new view (tilt 30 deg), no initial guess, calibrated camera\n");
+    synth_seed(&rng, seed + 1);
+    rc = scene_view_pose(o, truth, obj, nobj, 0, 1, 30.0, 200.0, 5.0, pose_true);
+    if (rc == VVS_OK)
+        rc = synth_observe(truth, pose_true, obj, nobj, 0.2, &rng, pts);
+    if (rc == VVS_OK)
+        rc = vvs_pose_estimate(cam, pts, nobj, NULL, &est, &rep, &amb);
+    if (rc != VVS_OK) {
+        printf("  pose FAILED: %s\n", vvs_strerror(rc));
+        return CLI_SOLVE_FAILED;
     }
+    printf("  solver: %s after %d iterations; rms %.4f px; planar ambiguity %.3f\n",
+           cli_term_name(rep.termination), (int)rep.iterations, (double)rep.err.rms_px,
+           (double)amb);
+    pose_report("estimate", pose_true, &est, ok);
+    return 0;
+}
 
-    /* --- 3. the paper: radial model, one image of the 3-D rig ----------- */
-    {
-        scene_opts r = o;
-        vvs_camera rtruth, rcam;
-        vvs_pose rpose_true, rpose;
-        vvs_view rview;
-        r.model = VVS_MODEL_RADIAL;
-        r.fix = 0;
-        r.rig = 1;
-        r.nviews = 1;
-        r.seed = seed + 2;
-        printf("\n3. The paper's set-up: one image of its three-plane rig (192 points),\n"
-               "   its radial model (Kd in 1/px^2, at the observed pixel), 0.2 px noise\n");
-        scene_truth_camera(&r, &rtruth);
-        pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
-        rc = scene_make(&r, &rtruth, &g_set, &rpose_true, NULL);
-        if (rc != VVS_OK) {
-            cli_error("demo", "making the rig view failed: %s", vvs_strerror(rc));
-            return CLI_SOLVE_FAILED;
-        }
-        rview.pts = g_set.pts;
-        rview.n = g_set.views[0].n;
-        memset(&rcam, 0, sizeof rcam);
-        rcam.model = VVS_MODEL_RADIAL;
-        rcam.width = r.width;
-        rcam.height = r.height;
-        memset(&opts, 0, sizeof opts);
-        rc = vvs_calibrate(&rcam, &rview, 1, &rpose, &opts, g_work,
-                           sizeof g_work / sizeof g_work[0], &rep, vrep);
-        if (rc != VVS_OK) {
-            printf("  calibration FAILED: %s\n", vvs_strerror(rc));
-            print_solver(&rep);
-            return CLI_SOLVE_FAILED;
-        }
+/* 3. the paper: radial model, one image of the 3-D rig.  0 or the exit
+ * status. */
+static int demo_paper(uint64_t seed, const scene_opts *o, int *ok)
+{
+    scene_opts r = *o;
+    vvs_camera rtruth, rcam;
+    vvs_pose rpose_true, rpose;
+    vvs_view rview;
+    vvs_view_report vrep[DEMO_VIEWS];
+    vvs_solve_opts opts;
+    vvs_report rep;
+    vvs_err rc;
+    r.model = VVS_MODEL_RADIAL;
+    r.fix = 0;
+    r.rig = 1;
+    r.nviews = 1;
+    r.seed = seed + 2;
+    printf("\n3. The paper's set-up: one image of its three-plane rig (192 points),\n"
+           "   its radial model (Kd in 1/px^2, at the observed pixel), 0.2 px noise\n");
+    scene_truth_camera(&r, &rtruth);
+    pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
+    rc = scene_make(&r, &rtruth, &g_set, &rpose_true, NULL);
+    if (rc != VVS_OK) {
+        cli_error("demo", "making the rig view failed: %s", vvs_strerror(rc));
+        return CLI_SOLVE_FAILED;
+    }
+    rview.pts = g_set.pts;
+    rview.n = g_set.views[0].n;
+    memset(&rcam, 0, sizeof rcam);
+    rcam.model = VVS_MODEL_RADIAL;
+    rcam.width = r.width;
+    rcam.height = r.height;
+    memset(&opts, 0, sizeof opts);
+    rc = vvs_calibrate(&rcam, &rview, 1, &rpose, &opts, g_work, sizeof g_work / sizeof g_work[0],
+                       &rep, vrep);
+    if (rc != VVS_OK) {
+        printf("  calibration FAILED: %s\n", vvs_strerror(rc));
         print_solver(&rep);
-        print_params(&rtruth, &rcam, &rep, 0);
-        intrinsics_ok(&rtruth, &rcam, &ok);
-        pose_report("estimate", &rpose_true, &rpose, &ok);
+        return CLI_SOLVE_FAILED;
     }
+    print_solver(&rep);
+    print_params(&rtruth, &rcam, &rep, 0);
+    intrinsics_ok(&rtruth, &rcam, ok);
+    pose_report("estimate", &rpose_true, &rpose, ok);
+    return 0;
+}
 
+typedef struct demo_args {
+    const char *seed;
+} demo_args;
+
+static const cli_option demo_options[] = {
+    {"--seed", NULL, CLI_VALUE, offsetof(demo_args, seed), NULL},
+};
+
+int cmd_demo(int argc, char **argv)
+{
+    scene_opts o;
+    vvs_camera truth, cam;
+    vvs_pose poses_true[DEMO_VIEWS + 1];
+    demo_args a;
+    cli_table tab = CLI_TABLE(demo_options, NULL);
+    int ok = 1, p, rc;
+    uint64_t seed = 2001;
+    memset(&a, 0, sizeof a);
+    tab.args = &a;
+    p = cli_parse("demo", argc, argv, &tab, 1, NULL, NULL);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage, stdout);
+        return cli_usage_check("demo", usage, &tab, 1) == 0 ? CLI_OK : CLI_USAGE;
+    }
+    if (p != CLI_PARSE_OK)
+        return CLI_USAGE;
+    if (a.seed) {
+        long n;
+        if (cli_parse_long(a.seed, 0, 2147483647L, &n) != 0) {
+            cli_error("demo", "--seed: an integer in [0, 2147483647], got '%s'", a.seed);
+            return CLI_USAGE;
+        }
+        seed = (uint64_t)n;
+    }
+    if ((rc = demo_calibrate(seed, &o, &truth, &cam, poses_true, &ok)) != 0 ||
+        (rc = demo_pose(seed, &o, &truth, &cam, &poses_true[DEMO_VIEWS], &ok)) != 0 ||
+        (rc = demo_paper(seed, &o, &ok)) != 0)
+        return rc;
     printf("\ndemo: %s\n", ok ? "all recovered values within their bounds"
                                : "FAILED: a recovered value is outside its bound");
     return ok ? CLI_OK : CLI_SOLVE_FAILED;

@@ -2,11 +2,11 @@
  * correspondences (.pts) for calibrate / pose or any other tool. */
 #include "cli.h"
 
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "image_io.h"
-#include "source.h"
 #include "targetspec.h"
 
 static const char usage[] =
@@ -32,70 +32,65 @@ static const char usage[] =
     "them (the report says which; the file holds the others), 2 bad arguments\n"
     "or an unreadable image (message on stderr).\n";
 
+typedef struct detect_args {
+    const char *target, *output, *glob;
+    int json;
+} detect_args;
+
+static const cli_option detect_options[] = {
+    {"--json", NULL, CLI_FLAG, offsetof(detect_args, json), NULL},
+    {"--target", NULL, CLI_VALUE, offsetof(detect_args, target), NULL},
+    {"--images", NULL, CLI_VALUE, offsetof(detect_args, glob), NULL},
+    {"--output", "-o", CLI_VALUE, offsetof(detect_args, output), NULL},
+};
+
 int cmd_detect(int argc, char **argv)
 {
     const char *cmd = "detect";
-    const char *target_s = NULL, *output = NULL, *glob_s = NULL;
+    detect_args a;
+    cli_table tab = CLI_TABLE(detect_options, NULL);
     char **images = NULL;
-    int nimages = 0, json = 0, i, rc_exit = CLI_USAGE;
+    vvs_file_list glob;
+    int nimages = 0, p, rc_exit = CLI_USAGE;
     int32_t found = 0;
     vvs_target t;
     pts_set *ps = NULL;
-    cli_image_result *res = NULL;
+    vvs_image_view_result *res = NULL;
     FILE *rep;
     char spec[TARGETSPEC_MAX_LEN];
 
+    memset(&a, 0, sizeof a);
+    memset(&glob, 0, sizeof glob);
     images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *images);
     if (!images) {
         cli_error(cmd, "out of memory");
         return CLI_USAGE;
     }
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            printf(usage, image_readable_list());
-            free(images);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-            continue;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            goto out;                                                                              \
-        var = v;                                                                                   \
-        continue;                                                                                  \
+    tab.args = &a;
+    p = cli_parse(cmd, argc, argv, &tab, 1, images, &nimages);
+    if (p == CLI_PARSE_HELP) {
+        printf(usage, image_readable_list());
+        rc_exit = cli_usage_check(cmd, usage, &tab, 1) == 0 ? CLI_OK : CLI_USAGE;
+        goto out;
     }
-        OPT("--target", target_s)
-        OPT("--images", glob_s)
-        OPT("--output", output)
-        OPT("-o", output)
-#undef OPT
-        if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error(cmd, "unknown argument '%s' (see vvs detect --help)", argv[i]);
-            goto out;
-        }
-        images[nimages++] = argv[i];
-    }
-    if (!target_s) {
+    if (p != CLI_PARSE_OK)
+        goto out;
+    if (!a.target) {
         cli_error(cmd, "--target SPEC is required (e.g. chessboard:9x6:0.025)");
         goto out;
     }
-    if (output && !output[0]) {
+    if (a.output && !a.output[0]) {
         cli_error(cmd, "-o needs a file name");
         goto out;
     }
-    rep = cli_report_stream(cmd, output, NULL);
-    if (glob_s && src_glob(cmd, glob_s, &images, &nimages) != 0)
+    rep = cli_report_stream(cmd, a.output, NULL);
+    if (a.glob && cli_glob(cmd, a.glob, &glob, &images, &nimages) != 0)
         goto out;
     if (nimages == 0) {
         cli_error(cmd, "no images given (see vvs detect --help)");
         goto out;
     }
-    if (cli_parse_target(cmd, target_s, &t) != 0)
+    if (cli_parse_target(cmd, a.target, &t) != 0)
         goto out;
     res = calloc((size_t)nimages, sizeof *res);
     if (!res) {
@@ -106,14 +101,14 @@ int cmd_detect(int argc, char **argv)
         goto out;
     found = ps->nviews;
     targetspec_format(&t, spec, sizeof spec);
-    if (output && found > 0) {
+    if (a.output && found > 0) {
         diag d;
-        if (pts_write_file(output, ps, &d) != VVS_OK) {
-            cli_diag(cmd, output, &d);
+        if (pts_write_file(a.output, ps, &d) != VVS_OK) {
+            cli_diag(cmd, a.output, &d);
             goto out;
         }
     }
-    if (json) {
+    if (a.json) {
         json_writer w;
         json_init(&w, rep, 1);
         json_obj_begin(&w);
@@ -131,7 +126,7 @@ int cmd_detect(int argc, char **argv)
         json_key(&w, "n_found");
         json_int(&w, (long)found);
         json_key(&w, "output");
-        json_str(&w, output && found > 0 ? output : NULL);
+        json_str(&w, a.output && found > 0 ? a.output : NULL);
         json_key(&w, "images");
         cli_json_images(&w, res, nimages);
         json_obj_end(&w);
@@ -143,15 +138,15 @@ int cmd_detect(int argc, char **argv)
         fprintf(rep, "detect: %s, %d image%s, %dx%d: target found in %d\n", spec, nimages,
                 nimages == 1 ? "" : "s", (int)ps->width, (int)ps->height, (int)found);
         cli_print_images(rep, res, nimages);
-        if (output && found > 0 && strcmp(output, "-") != 0)
-            fprintf(rep, "wrote %s (%d view%s)\n", output, (int)found, found == 1 ? "" : "s");
-        else if (output && found == 0)
-            fprintf(rep, "no target found: %s not written\n", output);
+        if (a.output && found > 0 && strcmp(a.output, "-") != 0)
+            fprintf(rep, "wrote %s (%d view%s)\n", a.output, (int)found, found == 1 ? "" : "s");
+        else if (a.output && found == 0)
+            fprintf(rep, "no target found: %s not written\n", a.output);
     }
     rc_exit = found == nimages ? CLI_OK : CLI_SOLVE_FAILED;
 out:
     free(images);
     free(res);
-    src_glob_free();
+    vvs_file_list_free(&glob);
     return rc_exit;
 }

@@ -8,12 +8,10 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
-#include "image_io.h"
-#include "source.h"
 #include "targetspec.h"
 
 static const char usage[] =
@@ -41,261 +39,287 @@ static const char usage[] =
     "Exit status: 0 every view solved, 1 a view failed or an image had no target\n"
     "(report still printed), 2 bad arguments or input (message on stderr).\n";
 
-int cmd_pose(int argc, char **argv)
-{
-    const char *cmd = "pose";
-    const char *points = NULL, *camera = NULL, *intr = NULL, *max_iter_s = NULL;
-    const char *target_s = NULL, *glob_s = NULL;
-    char **images = NULL;
-    int nimages = 0, nfound = 0;
-    cli_image_result *imres = NULL;
-    char spec[TARGETSPEC_MAX_LEN] = "";
-    int json = 0, i, rc_exit = CLI_OK;
-    pts_set *ps = NULL;
+/* The arguments as given. */
+typedef struct pose_args {
+    const char *points, *camera, *intr, *max_iter, *target, *glob;
+    int json;
+} pose_args;
+
+static const cli_option pose_options[] = {
+    {"--json", NULL, CLI_FLAG, offsetof(pose_args, json), NULL},
+    {"--points", NULL, CLI_VALUE, offsetof(pose_args, points), NULL},
+    {"--camera", NULL, CLI_VALUE, offsetof(pose_args, camera), NULL},
+    {"--intrinsics", NULL, CLI_VALUE, offsetof(pose_args, intr), NULL},
+    {"--max-iter", NULL, CLI_VALUE, offsetof(pose_args, max_iter), NULL},
+    {"--target", NULL, CLI_VALUE, offsetof(pose_args, target), NULL},
+    {"--images", NULL, CLI_VALUE, offsetof(pose_args, glob), NULL},
+};
+
+/* One run. */
+typedef struct pose_run {
+    const char *cmd;
+    pose_args a;
+    char **images;
+    int nimages, nfound;
+    vvs_file_list glob;
+    vvs_image_view_result *imres;
+    char spec[TARGETSPEC_MAX_LEN];
+    pts_set *ps;
     vvs_camera cam;
     vvs_solve_opts opts;
-    cli_view_result *vres = NULL;
-    cli_result res;
-    vvs_err first_err = VVS_OK;
-    double sum_sq = 0.0, sum_abs = 0.0, max_px = 0.0, cond = 0.0;
-    long iters = 0;
-    vvs_term term = VVS_TERM_CONVERGED;
-    char errbuf[256] = "";
+    cli_view_result *vres;
+    vvs_err first_err;
+    double sum_sq, sum_abs, max_px, cond;
+    long iters;
+    vvs_term term;
+    char errbuf[256];
+} pose_run;
 
-    images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *images);
-    if (!images) {
-        cli_error(cmd, "out of memory");
-        return CLI_USAGE;
+/* Parse and check the options, read the camera: 0, CLI_PARSE_HELP or -1. */
+static int setup(pose_run *r, int argc, char **argv)
+{
+    cli_table tab = CLI_TABLE(pose_options, NULL);
+    const pose_args *a = &r->a;
+    int p;
+    tab.args = &r->a;
+    p = cli_parse(r->cmd, argc, argv, &tab, 1, r->images, &r->nimages);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage, stdout);
+        return cli_usage_check(r->cmd, usage, &tab, 1) == 0 ? p : -1;
     }
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            free(images);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-            continue;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            goto usage_out;                                                                        \
-        var = v;                                                                                   \
-        continue;                                                                                  \
+    if (p != CLI_PARSE_OK)
+        return -1;
+    if (!a->points && !a->target) {
+        cli_error(r->cmd, "--points FILE is required, or --target SPEC with images (see vvs pose "
+                          "--help)");
+        return -1;
     }
-        OPT("--points", points)
-        OPT("--camera", camera)
-        OPT("--intrinsics", intr)
-        OPT("--max-iter", max_iter_s)
-        OPT("--target", target_s)
-        OPT("--images", glob_s)
-#undef OPT
-        if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error(cmd, "unknown argument '%s' (see vvs pose --help)", argv[i]);
-            goto usage_out;
-        }
-        images[nimages++] = argv[i];
+    if (a->points && (a->target || r->nimages || a->glob)) {
+        cli_error(r->cmd, "--points takes no images or --target");
+        return -1;
     }
-    if (!points && !target_s) {
-        cli_error(cmd, "--points FILE is required, or --target SPEC with images (see vvs pose "
-                       "--help)");
-        goto usage_out;
+    if (!a->camera == !a->intr) {
+        cli_error(r->cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
+        return -1;
     }
-    if (points && (target_s || nimages || glob_s)) {
-        cli_error(cmd, "--points takes no images or --target");
-        goto usage_out;
-    }
-    if (!camera == !intr) {
-        cli_error(cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
-        goto usage_out;
-    }
-    memset(&opts, 0, sizeof opts);
-    if (max_iter_s) {
+    if (a->max_iter) {
         long n;
-        if (cli_parse_long(max_iter_s, 1, 1000000, &n) != 0) {
-            cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", max_iter_s);
-            goto usage_out;
+        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
+            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
+                      a->max_iter);
+            return -1;
         }
-        opts.max_iter = (int32_t)n;
+        r->opts.max_iter = (int32_t)n;
     }
-    if (camera) {
-        diag d;
-        if (camfile_read(camera, &cam, NULL, &d) != VVS_OK) {
-            cli_diag(cmd, camera, &d);
-            goto usage_out;
-        }
-    } else {
-        vvs_real k[4];
-        if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, k[0], k[1], k[2], k[3]) != VVS_OK) {
-            cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
-                      intr);
-            goto usage_out;
-        }
+    return cli_load_camera(r->cmd, a->camera, a->intr, &r->cam);
+}
+
+/* The views: from --points or detected in the images.  0 or -1. */
+static int load_views(pose_run *r)
+{
+    vvs_target t;
+    int i;
+    if (r->a.points)
+        return cli_load_points(r->cmd, r->a.points, &r->ps);
+    if (cli_parse_target(r->cmd, r->a.target, &t) != 0)
+        return -1;
+    targetspec_format(&t, r->spec, sizeof r->spec);
+    if (r->a.glob && cli_glob(r->cmd, r->a.glob, &r->glob, &r->images, &r->nimages) != 0)
+        return -1;
+    if (r->nimages == 0) {
+        cli_error(r->cmd, "--target needs images (IMAGE... or --images GLOB)");
+        return -1;
     }
-    if (points) {
-        if (cli_load_points(cmd, points, &ps) != 0)
-            goto usage_out;
-    } else {
-        vvs_target t;
-        if (cli_parse_target(cmd, target_s, &t) != 0)
-            goto usage_out;
-        targetspec_format(&t, spec, sizeof spec);
-        if (glob_s && src_glob(cmd, glob_s, &images, &nimages) != 0)
-            goto usage_out;
-        if (nimages == 0) {
-            cli_error(cmd, "--target needs images (IMAGE... or --images GLOB)");
-            goto usage_out;
-        }
-        imres = calloc((size_t)nimages, sizeof *imres);
-        if (!imres) {
-            cli_error(cmd, "out of memory");
-            goto usage_out;
-        }
-        if (cli_detect_images(cmd, &t, images, nimages, &ps, imres) != 0)
-            goto usage_out;
-        for (i = 0; i < nimages; i++)
-            nfound += imres[i].status == VVS_OK;
+    r->imres = calloc((size_t)r->nimages, sizeof *r->imres);
+    if (!r->imres) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
     }
-    if (cam.width > 0 && (cam.width != ps->width || cam.height != ps->height)) {
+    if (cli_detect_images(r->cmd, &t, r->images, r->nimages, &r->ps, r->imres) != 0)
+        return -1;
+    for (i = 0; i < r->nimages; i++)
+        r->nfound += r->imres[i].status == VVS_OK;
+    return 0;
+}
+
+/* The camera's image size against the views'.  0 or -1. */
+static int check_size(pose_run *r)
+{
+    vvs_camera *cam = &r->cam;
+    const pts_set *ps = r->ps;
+    if (cam->width > 0 && (cam->width != ps->width || cam->height != ps->height)) {
         /* Intrinsics are tied to the image size they were calibrated at. */
-        if (points)
-            cli_error(cmd, "%s is for %dx%d images but %s has image %d %d", camera,
-                      (int)cam.width, (int)cam.height, points, (int)ps->width, (int)ps->height);
+        if (r->a.points)
+            cli_error(r->cmd, "%s is for %dx%d images but %s has image %d %d", r->a.camera,
+                      (int)cam->width, (int)cam->height, r->a.points, (int)ps->width,
+                      (int)ps->height);
         else
-            cli_error(cmd, "%s is for %dx%d images but the images are %dx%d", camera,
-                      (int)cam.width, (int)cam.height, (int)ps->width, (int)ps->height);
-        goto usage_out;
+            cli_error(r->cmd, "%s is for %dx%d images but the images are %dx%d", r->a.camera,
+                      (int)cam->width, (int)cam->height, (int)ps->width, (int)ps->height);
+        return -1;
     }
-    if (cam.width == 0) {
-        cam.width = ps->width;
-        cam.height = ps->height;
+    if (cam->width == 0) {
+        cam->width = ps->width;
+        cam->height = ps->height;
     }
-    vres = calloc((size_t)(ps->nviews > 0 ? ps->nviews : 1), sizeof *vres);
-    if (!vres) {
-        cli_error(cmd, "out of memory");
-        goto usage_out;
+    r->vres = calloc((size_t)(ps->nviews > 0 ? ps->nviews : 1), sizeof *r->vres);
+    if (!r->vres) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
     }
+    return 0;
+}
 
-    for (i = 0; i < ps->nviews; i++) {
-        const pts_view *pv = &ps->views[i];
-        const vvs_point *pts = ps->pts + pv->first;
-        cli_view_result *v = &vres[i];
-        vvs_report rep;
-        vvs_pose pose;
-        vvs_err rc;
-        memset(&rep, 0, sizeof rep);
-        v->name = pv->name;
-        v->ambiguity = VVS_R(-1.0);
-        if (pv->has_guess) {
-            v->method = "guess";
-            vvs_pose_from_vec(pv->guess, &pose);
-            rc = vvs_pose_solve(&cam, pts, pv->n, &opts, &pose, &rep);
-        } else {
-            vvs_real amb = VVS_R(0.0);
-            vvs_pose tmp;
-            int32_t planar = 0;
-            v->method = "estimate";
-            rc = vvs_pose_estimate(&cam, pts, pv->n, &opts, &pose, &rep, &amb);
-            /* The ambiguity is reported for planar targets only (0: both
-             * starts reached the same minimum); ask the initialiser which. */
-            if (rc == VVS_OK && vvs_pose_init(&cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&
-                planar)
-                v->ambiguity = amb;
-        }
-        v->status = rc;
-        v->iterations = rep.iterations;
-        v->termination = rep.termination;
-        v->err = rep.err;
-        v->err.n = pv->n;
-        iters += rep.iterations;
-        if (rc == VVS_OK && vvs_pose_to_vec(&pose, v->pose) == VVS_OK) {
-            v->has_pose = 1;
-            memcpy(v->stddev_pose, rep.stddev_pose, sizeof v->stddev_pose);
-            sum_sq += (double)rep.err.rms_px * (double)rep.err.rms_px * (double)pv->n;
-            sum_abs += (double)rep.err.mean_px * (double)pv->n;
-            if ((double)rep.err.max_px > max_px)
-                max_px = (double)rep.err.max_px;
-            if ((double)rep.cond > cond)
-                cond = (double)rep.cond;
-        } else {
-            if (first_err == VVS_OK) {
-                first_err = rc != VVS_OK ? rc : VVS_ERR_INVALID;
-                if (points)
-                    snprintf(errbuf, sizeof errbuf, "view '%s' (%s:%d): %s", pv->name, points,
-                             (int)pv->line, vvs_strerror(first_err));
-                else
-                    snprintf(errbuf, sizeof errbuf, "image %s: %s", pv->name,
-                             vvs_strerror(first_err));
-            }
-            term = rep.termination != VVS_TERM_CONVERGED ? rep.termination : term;
-        }
+/* Solve view i and account for it. */
+static void solve_view(pose_run *r, int32_t i)
+{
+    const pts_view *pv = &r->ps->views[i];
+    const vvs_point *pts = r->ps->pts + pv->first;
+    cli_view_result *v = &r->vres[i];
+    vvs_report rep;
+    vvs_pose pose;
+    vvs_err rc;
+    memset(&rep, 0, sizeof rep);
+    v->name = pv->name;
+    v->ambiguity = VVS_R(-1.0);
+    if (pv->has_guess) {
+        v->method = "guess";
+        vvs_pose_from_vec(pv->guess, &pose);
+        rc = vvs_pose_solve(&r->cam, pts, pv->n, &r->opts, &pose, &rep);
+    } else {
+        vvs_real amb = VVS_R(0.0);
+        vvs_pose tmp;
+        int32_t planar = 0;
+        v->method = "estimate";
+        rc = vvs_pose_estimate(&r->cam, pts, pv->n, &r->opts, &pose, &rep, &amb);
+        /* The ambiguity is reported for planar targets only (0: both
+         * starts reached the same minimum); ask the initialiser which. */
+        if (rc == VVS_OK && vvs_pose_init(&r->cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&
+            planar)
+            v->ambiguity = amb;
     }
+    v->status = rc;
+    v->iterations = rep.iterations;
+    v->termination = rep.termination;
+    v->err = rep.err;
+    v->err.n = pv->n;
+    r->iters += rep.iterations;
+    if (rc == VVS_OK && vvs_pose_to_vec(&pose, v->pose) == VVS_OK) {
+        v->has_pose = 1;
+        memcpy(v->stddev_pose, rep.stddev_pose, sizeof v->stddev_pose);
+        r->sum_sq += (double)rep.err.rms_px * (double)rep.err.rms_px * (double)pv->n;
+        r->sum_abs += (double)rep.err.mean_px * (double)pv->n;
+        if ((double)rep.err.max_px > r->max_px)
+            r->max_px = (double)rep.err.max_px;
+        if ((double)rep.cond > r->cond)
+            r->cond = (double)rep.cond;
+        return;
+    }
+    if (r->first_err == VVS_OK) {
+        r->first_err = rc != VVS_OK ? rc : VVS_ERR_INVALID;
+        if (r->a.points)
+            snprintf(r->errbuf, sizeof r->errbuf, "view '%s' (%s:%d): %s", pv->name, r->a.points,
+                     (int)pv->line, vvs_strerror(r->first_err));
+        else
+            snprintf(r->errbuf, sizeof r->errbuf, "image %s: %s", pv->name,
+                     vvs_strerror(r->first_err));
+    }
+    r->term = rep.termination != VVS_TERM_CONVERGED ? rep.termination : r->term;
+}
 
+/* Statistics over the points of the views that solved. */
+static void overall_error(const pose_run *r, cli_result *res)
+{
+    long n = 0, dof;
+    int32_t i;
+    for (i = 0; i < r->ps->nviews; i++)
+        if (r->vres[i].has_pose)
+            n += r->vres[i].err.n;
+    dof = 2 * n - 6 * (long)r->ps->nviews;
+    res->err.n = (int32_t)n;
+    if (n > 0) {
+        double mean = r->sum_abs / (double)n, ms = r->sum_sq / (double)n;
+        res->err.mean_px = (vvs_real)mean;
+        res->err.rms_px = (vvs_real)sqrt(ms);
+        res->err.std_px = (vvs_real)sqrt(ms > mean * mean ? ms - mean * mean : 0.0);
+        res->err.max_px = (vvs_real)r->max_px;
+        res->sigma_px = dof > 0 ? (vvs_real)sqrt(r->sum_sq / (double)dof) : VVS_R(0.0);
+    }
+}
+
+/* Print the report: the exit status. */
+static int report(pose_run *r)
+{
+    cli_result res;
+    int rc_exit = CLI_OK;
     memset(&res, 0, sizeof res);
-    res.command = cmd;
-    res.status = first_err;
-    res.error = errbuf[0] ? errbuf : NULL;
-    res.cam = cam;
+    res.command = r->cmd;
+    res.status = r->first_err;
+    res.error = r->errbuf[0] ? r->errbuf : NULL;
+    res.cam = r->cam;
     res.estimated = 0;
-    res.n_points = ps->npts;
-    res.iterations = (int32_t)(iters > INT32_MAX ? INT32_MAX : iters);
-    res.termination = first_err == VVS_OK ? VVS_TERM_CONVERGED : term;
-    res.cond = (vvs_real)cond;
-    res.camera_source = camera ? camera : "--intrinsics";
-    res.nviews = ps->nviews;
-    res.views = vres;
-    res.target = spec[0] ? spec : NULL;
-    res.nimages = imres ? nimages : 0;
-    res.images = imres;
-    if (imres && first_err == VVS_OK && nfound < nimages) {
-        first_err = VVS_ERR_NOT_FOUND;
-        snprintf(errbuf, sizeof errbuf, "the target was not found in %d of %d images",
-                 nimages - nfound, nimages);
-        res.status = first_err;
-        res.error = errbuf;
+    res.n_points = r->ps->npts;
+    res.iterations = (int32_t)(r->iters > INT32_MAX ? INT32_MAX : r->iters);
+    res.termination = r->first_err == VVS_OK ? VVS_TERM_CONVERGED : r->term;
+    res.cond = (vvs_real)r->cond;
+    res.camera_source = r->a.camera ? r->a.camera : "--intrinsics";
+    res.nviews = r->ps->nviews;
+    res.views = r->vres;
+    res.target = r->spec[0] ? r->spec : NULL;
+    res.nimages = r->imres ? r->nimages : 0;
+    res.images = r->imres;
+    if (r->imres && r->first_err == VVS_OK && r->nfound < r->nimages) {
+        r->first_err = VVS_ERR_NOT_FOUND;
+        snprintf(r->errbuf, sizeof r->errbuf, "the target was not found in %d of %d images",
+                 r->nimages - r->nfound, r->nimages);
+        res.status = r->first_err;
+        res.error = r->errbuf;
     }
-    {
-        /* Statistics over the points of the views that solved. */
-        long n = 0, dof;
-        for (i = 0; i < ps->nviews; i++)
-            if (vres[i].has_pose)
-                n += vres[i].err.n;
-        dof = 2 * n - 6 * (long)ps->nviews;
-        res.err.n = (int32_t)n;
-        if (n > 0) {
-            double mean = sum_abs / (double)n, ms = sum_sq / (double)n;
-            res.err.mean_px = (vvs_real)mean;
-            res.err.rms_px = (vvs_real)sqrt(ms);
-            res.err.std_px = (vvs_real)sqrt(ms > mean * mean ? ms - mean * mean : 0.0);
-            res.err.max_px = (vvs_real)max_px;
-            res.sigma_px = dof > 0 ? (vvs_real)sqrt(sum_sq / (double)dof) : VVS_R(0.0);
-        }
-    }
-    if (first_err != VVS_OK) {
-        cli_error(cmd, "%s", errbuf);
+    overall_error(r, &res);
+    if (r->first_err != VVS_OK) {
+        cli_error(r->cmd, "%s", r->errbuf);
         rc_exit = CLI_SOLVE_FAILED;
     }
-    if (json) {
+    if (r->a.json) {
         if (cli_print_json(stdout, &res) != 0) {
-            cli_error(cmd, "writing the JSON output failed");
+            cli_error(r->cmd, "writing the JSON output failed");
             rc_exit = CLI_USAGE;
         }
     } else {
         cli_print_human(stdout, &res);
     }
-    free(vres);
-    free(imres);
-    free(images);
-    src_glob_free();
     return rc_exit;
-usage_out:
-    free(vres);
-    free(imres);
-    free(images);
-    src_glob_free();
-    return CLI_USAGE;
+}
+
+static int run(pose_run *r, int argc, char **argv)
+{
+    int32_t i;
+    int p = setup(r, argc, argv);
+    if (p != CLI_PARSE_OK)
+        return p == CLI_PARSE_HELP ? CLI_OK : CLI_USAGE;
+    if (load_views(r) != 0 || check_size(r) != 0)
+        return CLI_USAGE;
+    for (i = 0; i < r->ps->nviews; i++)
+        solve_view(r, i);
+    return report(r);
+}
+
+int cmd_pose(int argc, char **argv)
+{
+    pose_run r;
+    int rc;
+    memset(&r, 0, sizeof r);
+    r.cmd = "pose";
+    r.term = VVS_TERM_CONVERGED;
+    r.images = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *r.images);
+    if (!r.images) {
+        cli_error(r.cmd, "out of memory");
+        return CLI_USAGE;
+    }
+    rc = run(&r, argc, argv);
+    free(r.vres);
+    free(r.imres);
+    free(r.images);
+    vvs_file_list_free(&r.glob);
+    return rc;
 }

@@ -8,6 +8,7 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -59,245 +60,305 @@ static const char *base_name(const char *p)
     return s && s[1] ? s + 1 : p;
 }
 
-int cmd_render(int argc, char **argv)
-{
-    const char *cmd = "render";
-    const char *target_s = NULL, *camera = NULL, *intr = NULL, *pose_s = NULL, *look_s = NULL;
-    const char *size_s = NULL, *noise_s = NULL, *blur_s = NULL, *light_s = NULL, *occ_s = NULL;
-    const char *seed_s = NULL, *output = NULL, *truth = NULL, *ss_s = NULL;
+/* The arguments as given. */
+typedef struct render_args {
+    const char *target, *camera, *intr, *pose, *look, *size, *noise, *blur, *light, *occ;
+    const char *seed, *output, *truth, *ss;
+} render_args;
+
+static const cli_option render_options[] = {
+    {"--target", NULL, CLI_VALUE, offsetof(render_args, target), NULL},
+    {"--camera", NULL, CLI_VALUE, offsetof(render_args, camera), NULL},
+    {"--intrinsics", NULL, CLI_VALUE, offsetof(render_args, intr), NULL},
+    {"--pose", NULL, CLI_VALUE, offsetof(render_args, pose), NULL},
+    {"--look", NULL, CLI_VALUE, offsetof(render_args, look), NULL},
+    {"--size", NULL, CLI_VALUE, offsetof(render_args, size), NULL},
+    {"--noise", NULL, CLI_VALUE, offsetof(render_args, noise), NULL},
+    {"--blur", NULL, CLI_VALUE, offsetof(render_args, blur), NULL},
+    {"--light", NULL, CLI_VALUE, offsetof(render_args, light), NULL},
+    {"--occlude", NULL, CLI_VALUE, offsetof(render_args, occ), NULL},
+    {"--seed", NULL, CLI_VALUE, offsetof(render_args, seed), NULL},
+    {"--supersample", NULL, CLI_VALUE, offsetof(render_args, ss), NULL},
+    {"--output", "-o", CLI_VALUE, offsetof(render_args, output), NULL},
+    {"--truth", NULL, CLI_VALUE, offsetof(render_args, truth), NULL},
+};
+
+/* One run. */
+typedef struct render_run {
+    const char *cmd;
+    render_args a;
     vvs_target t;
     vvs_camera cam;
     vvs_pose cMo;
     vvs_render_opts ro;
-    vvs_image_mut frame;
-    vvs_image view;
-    vvs_real *work = NULL;
-    vvs_point *tp = NULL;
-    uint8_t *pix = NULL;
-    int32_t w = 640, h = 480, npts, inside = 0, k;
-    int i, rc_exit = CLI_USAGE;
-    vvs_err e;
-    diag d;
+    int32_t w, h, npts;
     FILE *rep;
-    char spec[TARGETSPEC_MAX_LEN], comment[256];
+    uint8_t *pix;
+    vvs_real *work;
+    vvs_point *tp;
+} render_run;
 
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            return CLI_OK;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            return CLI_USAGE;                                                                      \
-        var = v;                                                                                   \
-        continue;                                                                                  \
+/* --noise, --blur, --light, --occlude. */
+static int parse_look(render_run *r)
+{
+    const render_args *a = &r->a;
+    vvs_render_opts *ro = &r->ro;
+    int k;
+    if (a->noise && (cli_parse_reals(a->noise, &ro->noise_sigma, 1) != 0 ||
+                     ro->noise_sigma < VVS_R(0.0) || ro->noise_sigma > VVS_R(100.0))) {
+        cli_error(r->cmd, "--noise: grey levels in [0, 100], got '%s'", a->noise);
+        return -1;
     }
-        OPT("--target", target_s)
-        OPT("--camera", camera)
-        OPT("--intrinsics", intr)
-        OPT("--pose", pose_s)
-        OPT("--look", look_s)
-        OPT("--size", size_s)
-        OPT("--noise", noise_s)
-        OPT("--blur", blur_s)
-        OPT("--light", light_s)
-        OPT("--occlude", occ_s)
-        OPT("--seed", seed_s)
-        OPT("--supersample", ss_s)
-        OPT("--output", output)
-        OPT("-o", output)
-        OPT("--truth", truth)
-#undef OPT
-        cli_error(cmd, "unknown argument '%s' (see vvs render --help)", argv[i]);
-        return CLI_USAGE;
+    if (a->blur && (cli_parse_reals(a->blur, &ro->blur_sigma, 1) != 0 ||
+                    ro->blur_sigma < VVS_R(0.0) ||
+                    ro->blur_sigma * VVS_R(3.0) > (vvs_real)VVS_RENDER_MAX_BLUR_RADIUS)) {
+        cli_error(r->cmd, "--blur: pixels in [0, %g], got '%s'",
+                  (double)VVS_RENDER_MAX_BLUR_RADIUS / 3.0, a->blur);
+        return -1;
     }
-    if (!target_s) {
-        cli_error(cmd, "--target SPEC is required (e.g. chessboard:9x6:0.025)");
-        return CLI_USAGE;
-    }
-    if (!output || !output[0]) {
-        cli_error(cmd, "-o FRAME.pgm is required");
-        return CLI_USAGE;
-    }
-    if (!(rep = cli_report_stream(cmd, output, truth)))
-        return CLI_USAGE;
-    if (!pose_s == !look_s) {
-        cli_error(cmd, "give exactly one of --pose tx,ty,tz,rx,ry,rz and --look DIST,TILT,AZ[,ROLL]");
-        return CLI_USAGE;
-    }
-    if (cli_parse_target(cmd, target_s, &t) != 0 || cli_load_camera(cmd, camera, intr, &cam) != 0)
-        return CLI_USAGE;
-    if (cam.width > 0 && cam.height > 0) {
-        w = cam.width;
-        h = cam.height;
-    }
-    if (size_s) {
-        if (cli_parse_size(size_s, &w, &h) != 0 || w > VVS_RENDER_MAX_WIDTH) {
-            cli_error(cmd, "--size: WxH with sides in [1, %d], got '%s'", VVS_RENDER_MAX_WIDTH,
-                      size_s);
-            return CLI_USAGE;
-        }
-        if (cam.width > 0 && (cam.width != w || cam.height != h)) {
-            cli_error(cmd, "--size %dx%d differs from the camera's %dx%d (intrinsics belong to "
-                           "one image size)",
-                      (int)w, (int)h, (int)cam.width, (int)cam.height);
-            return CLI_USAGE;
-        }
-    }
-    memset(&ro, 0, sizeof ro);
-    ro.seed = 1;
-    if (noise_s && (cli_parse_reals(noise_s, &ro.noise_sigma, 1) != 0 ||
-                    ro.noise_sigma < VVS_R(0.0) || ro.noise_sigma > VVS_R(100.0))) {
-        cli_error(cmd, "--noise: grey levels in [0, 100], got '%s'", noise_s);
-        return CLI_USAGE;
-    }
-    if (blur_s && (cli_parse_reals(blur_s, &ro.blur_sigma, 1) != 0 || ro.blur_sigma < VVS_R(0.0) ||
-                   ro.blur_sigma * VVS_R(3.0) > (vvs_real)VVS_RENDER_MAX_BLUR_RADIUS)) {
-        cli_error(cmd, "--blur: pixels in [0, %g], got '%s'",
-                  (double)VVS_RENDER_MAX_BLUR_RADIUS / 3.0, blur_s);
-        return CLI_USAGE;
-    }
-    if (light_s) {
+    if (a->light) {
         vvs_real l[2];
-        if (cli_parse_reals(light_s, l, 2) != 0 || fabs((double)l[0]) >= 1.0 ||
+        if (cli_parse_reals(a->light, l, 2) != 0 || fabs((double)l[0]) >= 1.0 ||
             fabs((double)l[1]) >= 1.0) {
-            cli_error(cmd, "--light: LU,LV each in (-1, 1), got '%s'", light_s);
-            return CLI_USAGE;
+            cli_error(r->cmd, "--light: LU,LV each in (-1, 1), got '%s'", a->light);
+            return -1;
         }
-        ro.light_u = l[0];
-        ro.light_v = l[1];
+        ro->light_u = l[0];
+        ro->light_v = l[1];
     }
-    if (occ_s) {
+    if (a->occ) {
         vvs_real o[4];
-        if (cli_parse_reals(occ_s, o, 4) != 0) {
-            cli_error(cmd, "--occlude: X0,Y0,X1,Y1 in pixels, got '%s'", occ_s);
-            return CLI_USAGE;
+        if (cli_parse_reals(a->occ, o, 4) != 0) {
+            cli_error(r->cmd, "--occlude: X0,Y0,X1,Y1 in pixels, got '%s'", a->occ);
+            return -1;
         }
         for (k = 0; k < 4; k++) {
             double c = (double)o[k];
-            ro.occluder[k] = (int32_t)(c < -1e6 ? -1e6 : c > 1e6 ? 1e6 : c);
+            ro->occluder[k] = (int32_t)(c < -1e6 ? -1e6 : c > 1e6 ? 1e6 : c);
         }
     }
-    if (seed_s) {
-        long s;
-        if (cli_parse_long(seed_s, 0, 2147483647L, &s) != 0) {
-            cli_error(cmd, "--seed: an integer in [0, 2147483647], got '%s'", seed_s);
-            return CLI_USAGE;
-        }
-        ro.seed = (uint64_t)s;
-    }
-    if (ss_s) {
-        long n;
-        if (cli_parse_long(ss_s, 1, 16, &n) != 0) {
-            cli_error(cmd, "--supersample: an integer in [1, 16], got '%s'", ss_s);
-            return CLI_USAGE;
-        }
-        ro.supersample = (int32_t)n;
-    }
-    if (pose_s) {
-        vvs_real pv[6];
-        if (cli_parse_reals(pose_s, pv, 6) != 0) {
-            cli_error(cmd, "--pose: tx,ty,tz,rx,ry,rz (metres, radians), got '%s'", pose_s);
-            return CLI_USAGE;
-        }
-        vvs_pose_from_vec(pv, &cMo);
-    } else {
-        vvs_real lv[4] = {0, 0, 0, 0};
-        vvs_vec3 c;
-        if (cli_parse_reals(look_s, lv, 4) != 0 && cli_parse_reals(look_s, lv, 3) != 0) {
-            cli_error(cmd, "--look: DIST,TILT,AZ[,ROLL] (metres, degrees), got '%s'", look_s);
-            return CLI_USAGE;
-        }
-        if (!(lv[0] > VVS_R(0.0))) {
-            cli_error(cmd, "--look: the distance must be positive, got '%s'", look_s);
-            return CLI_USAGE;
-        }
-        /* the centre of the point grid */
-        vvs_target_point(&t, t.rows * t.cols - 1, &c);
-        c.x *= VVS_R(0.5);
-        c.y *= VVS_R(0.5);
-        synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &cMo);
-    }
-    if (cam.width == 0) {
-        cam.width = w;
-        cam.height = h;
-    }
+    return 0;
+}
 
-    npts = t.rows * t.cols;
-    pix = malloc((size_t)w * (size_t)h);
-    work = malloc(VVS_RENDER_WORK_LEN(w) * sizeof *work);
-    tp = malloc((size_t)npts * sizeof *tp);
-    if (!pix || !work || !tp) {
-        cli_error(cmd, "out of memory");
-        goto out;
+/* --seed, --supersample. */
+static int parse_sampling(render_run *r)
+{
+    long n;
+    if (r->a.seed) {
+        if (cli_parse_long(r->a.seed, 0, 2147483647L, &n) != 0) {
+            cli_error(r->cmd, "--seed: an integer in [0, 2147483647], got '%s'", r->a.seed);
+            return -1;
+        }
+        r->ro.seed = (uint64_t)n;
     }
-    frame.data = pix;
+    if (r->a.ss) {
+        if (cli_parse_long(r->a.ss, 1, 16, &n) != 0) {
+            cli_error(r->cmd, "--supersample: an integer in [1, 16], got '%s'", r->a.ss);
+            return -1;
+        }
+        r->ro.supersample = (int32_t)n;
+    }
+    return 0;
+}
+
+/* --pose or --look into r->cMo. */
+static int parse_pose(render_run *r)
+{
+    const char *look = r->a.look;
+    vvs_real lv[4] = {0, 0, 0, 0};
+    vvs_vec3 c;
+    if (r->a.pose) {
+        vvs_real pv[6];
+        if (cli_parse_reals(r->a.pose, pv, 6) != 0) {
+            cli_error(r->cmd, "--pose: tx,ty,tz,rx,ry,rz (metres, radians), got '%s'", r->a.pose);
+            return -1;
+        }
+        vvs_pose_from_vec(pv, &r->cMo);
+        return 0;
+    }
+    if (cli_parse_reals(look, lv, 4) != 0 && cli_parse_reals(look, lv, 3) != 0) {
+        cli_error(r->cmd, "--look: DIST,TILT,AZ[,ROLL] (metres, degrees), got '%s'", look);
+        return -1;
+    }
+    if (!(lv[0] > VVS_R(0.0))) {
+        cli_error(r->cmd, "--look: the distance must be positive, got '%s'", look);
+        return -1;
+    }
+    /* the centre of the point grid */
+    vvs_target_point(&r->t, r->t.rows * r->t.cols - 1, &c);
+    c.x *= VVS_R(0.5);
+    c.y *= VVS_R(0.5);
+    synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &r->cMo);
+    return 0;
+}
+
+/* --size against the camera's. */
+static int parse_size(render_run *r)
+{
+    if (r->cam.width > 0 && r->cam.height > 0) {
+        r->w = r->cam.width;
+        r->h = r->cam.height;
+    }
+    if (!r->a.size)
+        return 0;
+    if (cli_parse_size(r->a.size, &r->w, &r->h) != 0 || r->w > VVS_RENDER_MAX_WIDTH) {
+        cli_error(r->cmd, "--size: WxH with sides in [1, %d], got '%s'", VVS_RENDER_MAX_WIDTH,
+                  r->a.size);
+        return -1;
+    }
+    if (r->cam.width > 0 && (r->cam.width != r->w || r->cam.height != r->h)) {
+        cli_error(r->cmd, "--size %dx%d differs from the camera's %dx%d (intrinsics belong to "
+                          "one image size)",
+                  (int)r->w, (int)r->h, (int)r->cam.width, (int)r->cam.height);
+        return -1;
+    }
+    return 0;
+}
+
+/* Parse and check everything: 0, CLI_PARSE_HELP or -1. */
+static int setup(render_run *r, int argc, char **argv)
+{
+    cli_table tab = CLI_TABLE(render_options, NULL);
+    const render_args *a = &r->a;
+    int p;
+    tab.args = &r->a;
+    p = cli_parse(r->cmd, argc, argv, &tab, 1, NULL, NULL);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage, stdout);
+        return cli_usage_check(r->cmd, usage, &tab, 1) == 0 ? p : -1;
+    }
+    if (p != CLI_PARSE_OK)
+        return -1;
+    if (!a->target) {
+        cli_error(r->cmd, "--target SPEC is required (e.g. chessboard:9x6:0.025)");
+        return -1;
+    }
+    if (!a->output || !a->output[0]) {
+        cli_error(r->cmd, "-o FRAME.pgm is required");
+        return -1;
+    }
+    if (!(r->rep = cli_report_stream(r->cmd, a->output, a->truth)))
+        return -1;
+    if (!a->pose == !a->look) {
+        cli_error(r->cmd, "give exactly one of --pose tx,ty,tz,rx,ry,rz and --look "
+                          "DIST,TILT,AZ[,ROLL]");
+        return -1;
+    }
+    if (cli_parse_target(r->cmd, a->target, &r->t) != 0 ||
+        cli_load_camera(r->cmd, a->camera, a->intr, &r->cam) != 0 || parse_size(r) != 0)
+        return -1;
+    r->ro.seed = 1;
+    if (parse_look(r) != 0 || parse_sampling(r) != 0 || parse_pose(r) != 0)
+        return -1;
+    if (r->cam.width == 0) {
+        r->cam.width = r->w;
+        r->cam.height = r->h;
+    }
+    return 0;
+}
+
+/* --truth: the exact points as a one-view .pts file. */
+static int write_truth(render_run *r)
+{
+    static pts_set set;
+    vvs_point *store = malloc((size_t)r->npts * sizeof *store);
+    vvs_real pv[6];
+    char name[PTS_NAME_MAX];
+    const char *b = base_name(r->a.output);
+    size_t bl = strlen(b), j;
+    diag d;
+    if (bl > PTS_NAME_MAX - 1)
+        b += bl - (PTS_NAME_MAX - 1);
+    for (j = 0; b[j]; j++)
+        name[j] = (b[j] > ' ' && b[j] < 127) ? b[j] : '_';
+    name[j] = '\0';
+    if (!store) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
+    }
+    pts_init(&set, store, r->npts);
+    set.width = r->w;
+    set.height = r->h;
+    vvs_pose_to_vec(&r->cMo, pv);
+    if (pts_add_view(&set, name, pv, r->tp, r->npts, &d) != VVS_OK ||
+        pts_write_file(r->a.truth, &set, &d) != VVS_OK) {
+        cli_diag(r->cmd, r->a.truth, &d);
+        free(store);
+        return -1;
+    }
+    free(store);
+    return 0;
+}
+
+/* Render, write the frame (and the truth), report: the exit status. */
+static int render(render_run *r)
+{
+    int32_t w = r->w, h = r->h, inside = 0, k;
+    char spec[TARGETSPEC_MAX_LEN], comment[256];
+    vvs_image_mut frame;
+    vvs_image view;
+    diag d;
+    vvs_err e;
+    r->npts = r->t.rows * r->t.cols;
+    r->pix = malloc((size_t)w * (size_t)h);
+    r->work = malloc(VVS_RENDER_WORK_LEN(w) * sizeof *r->work);
+    r->tp = malloc((size_t)r->npts * sizeof *r->tp);
+    if (!r->pix || !r->work || !r->tp) {
+        cli_error(r->cmd, "out of memory");
+        return CLI_USAGE;
+    }
+    frame.data = r->pix;
     frame.width = w;
     frame.height = h;
     frame.stride = w;
-    e = vvs_render_target(&t, &cam, &cMo, &ro, &frame, work, VVS_RENDER_WORK_LEN(w), tp, npts);
+    e = vvs_render_target(&r->t, &r->cam, &r->cMo, &r->ro, &frame, r->work,
+                          VVS_RENDER_WORK_LEN(w), r->tp, r->npts);
     if (e != VVS_OK) {
         if (e == VVS_ERR_BEHIND_CAMERA)
-            cli_error(cmd, "cannot render: a point of the target is behind the camera (check "
-                           "--pose: t is camera-from-target, tz > 0 in front)");
+            cli_error(r->cmd, "cannot render: a point of the target is behind the camera (check "
+                              "--pose: t is camera-from-target, tz > 0 in front)");
         else
-            cli_error(cmd, "cannot render: %s", vvs_strerror(e));
-        goto out;
+            cli_error(r->cmd, "cannot render: %s", vvs_strerror(e));
+        return CLI_USAGE;
     }
-    for (k = 0; k < npts; k++)
-        if (tp[k].img.x >= VVS_R(-0.5) && tp[k].img.y >= VVS_R(-0.5) &&
-            tp[k].img.x < (vvs_real)w - VVS_R(0.5) && tp[k].img.y < (vvs_real)h - VVS_R(0.5))
+    for (k = 0; k < r->npts; k++)
+        if (r->tp[k].img.x >= VVS_R(-0.5) && r->tp[k].img.y >= VVS_R(-0.5) &&
+            r->tp[k].img.x < (vvs_real)w - VVS_R(0.5) && r->tp[k].img.y < (vvs_real)h - VVS_R(0.5))
             inside++;
-    targetspec_format(&t, spec, sizeof spec);
+    targetspec_format(&r->t, spec, sizeof spec);
     snprintf(comment, sizeof comment, "vvs render %s", spec);
-    view.data = pix;
+    view.data = r->pix;
     view.width = w;
     view.height = h;
     view.stride = w;
     view.pixel_stride = 1;
-    if (image_write(output, &view, comment, &d) != VVS_OK) {
-        cli_diag(cmd, output, &d);
-        goto out;
+    if (image_write(r->a.output, &view, comment, &d) != VVS_OK) {
+        cli_diag(r->cmd, r->a.output, &d);
+        return CLI_USAGE;
     }
-    if (truth) {
-        static pts_set set;
-        vvs_point *store = malloc((size_t)npts * sizeof *store);
-        vvs_real pv[6];
-        char name[PTS_NAME_MAX];
-        const char *b = base_name(output);
-        size_t bl = strlen(b), j;
-        if (bl > PTS_NAME_MAX - 1)
-            b += bl - (PTS_NAME_MAX - 1);
-        for (j = 0; b[j]; j++)
-            name[j] = (b[j] > ' ' && b[j] < 127) ? b[j] : '_';
-        name[j] = '\0';
-        if (!store) {
-            cli_error(cmd, "out of memory");
-            goto out;
-        }
-        pts_init(&set, store, npts);
-        set.width = w;
-        set.height = h;
-        vvs_pose_to_vec(&cMo, pv);
-        if (pts_add_view(&set, name, pv, tp, npts, &d) != VVS_OK ||
-            pts_write_file(truth, &set, &d) != VVS_OK) {
-            cli_diag(cmd, truth, &d);
-            free(store);
-            goto out;
-        }
-        free(store);
-    }
-    fprintf(rep, "render: %s %dx%d, %s, %d of %d points inside the frame\n", output, (int)w,
-            (int)h, spec, (int)inside, (int)npts);
-    if (truth)
-        fprintf(rep, "truth: %s\n", truth);
-    rc_exit = CLI_OK;
-out:
-    free(pix);
-    free(work);
-    free(tp);
-    return rc_exit;
+    if (r->a.truth && write_truth(r) != 0)
+        return CLI_USAGE;
+    fprintf(r->rep, "render: %s %dx%d, %s, %d of %d points inside the frame\n", r->a.output,
+            (int)w, (int)h, spec, (int)inside, (int)r->npts);
+    if (r->a.truth)
+        fprintf(r->rep, "truth: %s\n", r->a.truth);
+    return CLI_OK;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    render_run r;
+    int p, rc;
+    memset(&r, 0, sizeof r);
+    r.cmd = "render";
+    r.w = 640;
+    r.h = 480;
+    p = setup(&r, argc, argv);
+    if (p != CLI_PARSE_OK)
+        return p == CLI_PARSE_HELP ? CLI_OK : CLI_USAGE;
+    rc = render(&r);
+    free(r.pix);
+    free(r.work);
+    free(r.tp);
+    return rc;
 }

@@ -6,6 +6,7 @@
  */
 #include "cli.h"
 
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,202 +31,212 @@ static const char usage[] =
     "  --json               print the truth (model, intrinsics, distortion, views' poses;\n"
     "                       on standard error when -o or --truth is '-')\n";
 
+/* The arguments as given. */
+typedef struct synth_args {
+    const char *output, *model, *target, *views, *noise, *seed, *image, *truth;
+    int json, guess;
+} synth_args;
+
+static const cli_option synth_options[] = {
+    {"--json", NULL, CLI_FLAG, offsetof(synth_args, json), NULL},
+    {"--guess", NULL, CLI_FLAG, offsetof(synth_args, guess), NULL},
+    {"--output", "-o", CLI_VALUE, offsetof(synth_args, output), NULL},
+    {"--model", NULL, CLI_VALUE, offsetof(synth_args, model), NULL},
+    {"--target", NULL, CLI_VALUE, offsetof(synth_args, target), NULL},
+    {"--views", NULL, CLI_VALUE, offsetof(synth_args, views), NULL},
+    {"--noise", NULL, CLI_VALUE, offsetof(synth_args, noise), NULL},
+    {"--seed", NULL, CLI_VALUE, offsetof(synth_args, seed), NULL},
+    {"--image", NULL, CLI_VALUE, offsetof(synth_args, image), NULL},
+    {"--truth", NULL, CLI_VALUE, offsetof(synth_args, truth), NULL},
+};
+
+/* --image WxH. */
+static int parse_image(const char *cmd, const char *image_s, scene_opts *o)
+{
+    char wbuf[16];
+    const char *x = strchr(image_s, 'x');
+    long w, h;
+    size_t wl = x ? (size_t)(x - image_s) : 0;
+    if (!x || wl == 0 || wl >= sizeof wbuf) {
+        cli_error(cmd, "--image: WxH, got '%s'", image_s);
+        return -1;
+    }
+    memcpy(wbuf, image_s, wl);
+    wbuf[wl] = '\0';
+    if (cli_parse_long(wbuf, 64, 100000, &w) != 0 || cli_parse_long(x + 1, 64, 100000, &h) != 0) {
+        cli_error(cmd, "--image: WxH with sides in [64, 100000], got '%s'", image_s);
+        return -1;
+    }
+    o->width = (int32_t)w;
+    o->height = (int32_t)h;
+    return 0;
+}
+
+/* The scene options from a: 0 or -1. */
+static int scene_options(const char *cmd, const synth_args *a, scene_opts *o)
+{
+    long n;
+    memset(o, 0, sizeof *o);
+    o->nviews = 12;
+    o->noise_px = 0.2;
+    o->seed = 2001;
+    o->width = 640;
+    o->height = 480;
+    if (cli_parse_model(cmd, a->model, &o->model, &o->fix) != 0)
+        return -1;
+    if (strcmp(a->target, "rig") == 0) {
+        o->rig = 1;
+    } else if (strcmp(a->target, "board") != 0) {
+        cli_error(cmd, "--target: board or rig, got '%s'", a->target);
+        return -1;
+    }
+    if (a->views) {
+        if (cli_parse_long(a->views, 1, VVS_MAX_VIEWS, &n) != 0) {
+            cli_error(cmd, "--views: an integer in [1, %d], got '%s'", VVS_MAX_VIEWS, a->views);
+            return -1;
+        }
+        o->nviews = (int32_t)n;
+    }
+    if (a->noise) {
+        vvs_real x;
+        if (cli_parse_reals(a->noise, &x, 1) != 0 || x < VVS_R(0.0)) {
+            cli_error(cmd, "--noise: a number >= 0, got '%s'", a->noise);
+            return -1;
+        }
+        o->noise_px = (double)x;
+    }
+    if (a->seed) {
+        if (cli_parse_long(a->seed, 0, 2147483647L, &n) != 0) {
+            cli_error(cmd, "--seed: an integer in [0, 2147483647], got '%s'", a->seed);
+            return -1;
+        }
+        o->seed = (uint64_t)n;
+    }
+    return a->image ? parse_image(cmd, a->image, o) : 0;
+}
+
+static void json_pose(json_writer *w, const vvs_pose *p)
+{
+    vvs_real v[6];
+    int k;
+    vvs_pose_to_vec(p, v);
+    json_arr_begin_flat(w);
+    for (k = 0; k < 6; k++)
+        json_num(w, (double)v[k]);
+    json_arr_end(w);
+}
+
+/* The truth as JSON: 0, or -1 when writing failed. */
+static int print_truth(FILE *rep, const vvs_camera *cam, const pts_set *set,
+                       const vvs_pose *poses, int32_t nviews)
+{
+    json_writer w;
+    int32_t i, np = vvs_model_nparams(cam->model);
+    json_init(&w, rep, 1);
+    json_obj_begin(&w);
+    json_key(&w, "model");
+    json_str(&w, vvs_model_name(cam->model));
+    json_key(&w, "image_size");
+    json_arr_begin_flat(&w);
+    json_int(&w, (long)cam->width);
+    json_int(&w, (long)cam->height);
+    json_arr_end(&w);
+    json_key(&w, "intrinsics");
+    json_obj_begin(&w);
+    for (i = 0; i < 4; i++) {
+        json_key(&w, vvs_param_name(cam->model, i));
+        json_num(&w, (double)cam->p[i]);
+    }
+    json_obj_end(&w);
+    json_key(&w, "distortion");
+    json_obj_begin(&w);
+    for (i = 4; i < np; i++) {
+        json_key(&w, vvs_param_name(cam->model, i));
+        json_num(&w, (double)cam->p[i]);
+    }
+    json_obj_end(&w);
+    json_key(&w, "views");
+    json_arr_begin(&w);
+    for (i = 0; i < nviews; i++) {
+        json_obj_begin(&w);
+        json_key(&w, "name");
+        json_str(&w, set->views[i].name);
+        json_key(&w, "pose");
+        json_pose(&w, &poses[i]);
+        json_obj_end(&w);
+    }
+    json_arr_end(&w);
+    json_obj_end(&w);
+    return json_end(&w) == VVS_OK ? 0 : -1;
+}
+
+/* Make the scene, write it (and the truth): the exit status. */
+static int make(const char *cmd, const synth_args *a, const scene_opts *o, FILE *rep,
+                vvs_point *storage, vvs_pose *poses)
+{
+    static pts_set set;
+    vvs_camera cam;
+    synth_rng grng;
+    diag d;
+    vvs_err rc;
+    scene_truth_camera(o, &cam);
+    pts_init(&set, storage, o->nviews * SCENE_MAX_OBJ);
+    synth_seed(&grng, o->seed ^ 0x5eedULL);
+    rc = scene_make(o, &cam, &set, poses, a->guess ? &grng : NULL);
+    if (rc != VVS_OK) {
+        cli_error(cmd, "cannot make the scene: %s", vvs_strerror(rc));
+        return CLI_SOLVE_FAILED;
+    }
+    if (pts_write_file(a->output, &set, &d) != VVS_OK) {
+        cli_diag(cmd, a->output, &d);
+        return CLI_USAGE;
+    }
+    if (a->truth && camfile_write_file(a->truth, &cam, -1.0, &d) != VVS_OK) {
+        cli_diag(cmd, a->truth, &d);
+        return CLI_USAGE;
+    }
+    if (a->json && print_truth(rep, &cam, &set, poses, o->nviews) != 0) {
+        cli_error(cmd, "writing the JSON output failed");
+        return CLI_USAGE;
+    }
+    return CLI_OK;
+}
+
 int cmd_synth(int argc, char **argv)
 {
     const char *cmd = "synth";
-    const char *output = NULL, *model_spec = CLI_DEFAULT_MODEL, *target = "board";
-    const char *views_s = NULL, *noise_s = NULL, *seed_s = NULL, *image_s = NULL, *truth = NULL;
-    int json = 0, guess = 0, i;
+    synth_args a;
+    cli_table tab = CLI_TABLE(synth_options, NULL);
     scene_opts o;
-    vvs_camera cam;
-    static pts_set set;
     vvs_point *storage;
     vvs_pose *poses;
-    synth_rng grng;
-    vvs_err rc;
-    diag d;
     FILE *rep;
-
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-            continue;
-        }
-        if (strcmp(argv[i], "--guess") == 0) {
-            guess = 1;
-            continue;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            return CLI_USAGE;                                                                      \
-        var = v;                                                                                   \
-        continue;                                                                                  \
+    int p, rc;
+    memset(&a, 0, sizeof a);
+    a.model = CLI_DEFAULT_MODEL;
+    a.target = "board";
+    tab.args = &a;
+    p = cli_parse(cmd, argc, argv, &tab, 1, NULL, NULL);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage, stdout);
+        return cli_usage_check(cmd, usage, &tab, 1) == 0 ? CLI_OK : CLI_USAGE;
     }
-        OPT("--output", output)
-        OPT("-o", output)
-        OPT("--model", model_spec)
-        OPT("--target", target)
-        OPT("--views", views_s)
-        OPT("--noise", noise_s)
-        OPT("--seed", seed_s)
-        OPT("--image", image_s)
-        OPT("--truth", truth)
-#undef OPT
-        cli_error(cmd, "unknown argument '%s' (see vvs synth --help)", argv[i]);
+    if (p != CLI_PARSE_OK)
         return CLI_USAGE;
-    }
-    if (!output) {
+    if (!a.output) {
         cli_error(cmd, "-o FILE is required");
         return CLI_USAGE;
     }
-    if (!(rep = cli_report_stream(cmd, output, truth)))
+    if (!(rep = cli_report_stream(cmd, a.output, a.truth)) || scene_options(cmd, &a, &o) != 0)
         return CLI_USAGE;
-    memset(&o, 0, sizeof o);
-    o.nviews = 12;
-    o.noise_px = 0.2;
-    o.seed = 2001;
-    o.width = 640;
-    o.height = 480;
-    if (cli_parse_model(cmd, model_spec, &o.model, &o.fix) != 0)
-        return CLI_USAGE;
-    if (strcmp(target, "rig") == 0) {
-        o.rig = 1;
-    } else if (strcmp(target, "board") != 0) {
-        cli_error(cmd, "--target: board or rig, got '%s'", target);
-        return CLI_USAGE;
-    }
-    if (views_s) {
-        long n;
-        if (cli_parse_long(views_s, 1, VVS_MAX_VIEWS, &n) != 0) {
-            cli_error(cmd, "--views: an integer in [1, %d], got '%s'", VVS_MAX_VIEWS, views_s);
-            return CLI_USAGE;
-        }
-        o.nviews = (int32_t)n;
-    }
-    if (noise_s) {
-        vvs_real n;
-        if (cli_parse_reals(noise_s, &n, 1) != 0 || n < VVS_R(0.0)) {
-            cli_error(cmd, "--noise: a number >= 0, got '%s'", noise_s);
-            return CLI_USAGE;
-        }
-        o.noise_px = (double)n;
-    }
-    if (seed_s) {
-        long n;
-        if (cli_parse_long(seed_s, 0, 2147483647L, &n) != 0) {
-            cli_error(cmd, "--seed: an integer in [0, 2147483647], got '%s'", seed_s);
-            return CLI_USAGE;
-        }
-        o.seed = (uint64_t)n;
-    }
-    if (image_s) {
-        char wbuf[16];
-        const char *x = strchr(image_s, 'x');
-        long w, h;
-        size_t wl = x ? (size_t)(x - image_s) : 0;
-        if (!x || wl == 0 || wl >= sizeof wbuf) {
-            cli_error(cmd, "--image: WxH, got '%s'", image_s);
-            return CLI_USAGE;
-        }
-        memcpy(wbuf, image_s, wl);
-        wbuf[wl] = '\0';
-        if (cli_parse_long(wbuf, 64, 100000, &w) != 0 || cli_parse_long(x + 1, 64, 100000, &h) != 0) {
-            cli_error(cmd, "--image: WxH with sides in [64, 100000], got '%s'", image_s);
-            return CLI_USAGE;
-        }
-        o.width = (int32_t)w;
-        o.height = (int32_t)h;
-    }
-
-    scene_truth_camera(&o, &cam);
     storage = malloc((size_t)o.nviews * SCENE_MAX_OBJ * sizeof *storage);
     poses = malloc((size_t)o.nviews * sizeof *poses);
-    if (!storage || !poses) {
-        free(storage);
-        free(poses);
+    rc = CLI_USAGE;
+    if (!storage || !poses)
         cli_error(cmd, "out of memory");
-        return CLI_USAGE;
-    }
-    pts_init(&set, storage, o.nviews * SCENE_MAX_OBJ);
-    synth_seed(&grng, o.seed ^ 0x5eedULL);
-    rc = scene_make(&o, &cam, &set, poses, guess ? &grng : NULL);
-    if (rc != VVS_OK) {
-        cli_error(cmd, "cannot make the scene: %s", vvs_strerror(rc));
-        free(storage);
-        free(poses);
-        return CLI_SOLVE_FAILED;
-    }
-    if (pts_write_file(output, &set, &d) != VVS_OK) {
-        cli_diag(cmd, output, &d);
-        free(storage);
-        free(poses);
-        return CLI_USAGE;
-    }
-    if (truth && camfile_write_file(truth, &cam, -1.0, &d) != VVS_OK) {
-        cli_diag(cmd, truth, &d);
-        free(storage);
-        free(poses);
-        return CLI_USAGE;
-    }
-    if (json) {
-        json_writer w;
-        int32_t np = vvs_model_nparams(cam.model);
-        json_init(&w, rep, 1);
-        json_obj_begin(&w);
-        json_key(&w, "model");
-        json_str(&w, vvs_model_name(cam.model));
-        json_key(&w, "image_size");
-        json_arr_begin_flat(&w);
-        json_int(&w, (long)cam.width);
-        json_int(&w, (long)cam.height);
-        json_arr_end(&w);
-        json_key(&w, "intrinsics");
-        json_obj_begin(&w);
-        for (i = 0; i < 4; i++) {
-            json_key(&w, vvs_param_name(cam.model, i));
-            json_num(&w, (double)cam.p[i]);
-        }
-        json_obj_end(&w);
-        json_key(&w, "distortion");
-        json_obj_begin(&w);
-        for (i = 4; i < np; i++) {
-            json_key(&w, vvs_param_name(cam.model, i));
-            json_num(&w, (double)cam.p[i]);
-        }
-        json_obj_end(&w);
-        json_key(&w, "views");
-        json_arr_begin(&w);
-        for (i = 0; i < o.nviews; i++) {
-            vvs_real v[6];
-            int k;
-            vvs_pose_to_vec(&poses[i], v);
-            json_obj_begin(&w);
-            json_key(&w, "name");
-            json_str(&w, set.views[i].name);
-            json_key(&w, "pose");
-            json_arr_begin_flat(&w);
-            for (k = 0; k < 6; k++)
-                json_num(&w, (double)v[k]);
-            json_arr_end(&w);
-            json_obj_end(&w);
-        }
-        json_arr_end(&w);
-        json_obj_end(&w);
-        if (json_end(&w) != VVS_OK) {
-            free(storage);
-            free(poses);
-            cli_error(cmd, "writing the JSON output failed");
-            return CLI_USAGE;
-        }
-    }
+    else
+        rc = make(cmd, &a, &o, rep, storage, poses);
     free(storage);
     free(poses);
-    return CLI_OK;
+    return rc;
 }

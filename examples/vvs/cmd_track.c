@@ -10,6 +10,7 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,6 +74,49 @@ typedef struct stats {
     double t_first, t_last;
 } stats;
 
+/* The arguments as given. */
+typedef struct track_args {
+    const char *target, *camera, *intr, *max_iter, *frames, *timeout;
+    int json, quiet, full;
+    src_args src;
+} track_args;
+
+static const cli_option track_options[] = {
+    {"--json", NULL, CLI_FLAG, offsetof(track_args, json), NULL},
+    {"--quiet", NULL, CLI_FLAG, offsetof(track_args, quiet), NULL},
+    {"--full-frame", NULL, CLI_FLAG, offsetof(track_args, full), NULL},
+    {"--target", NULL, CLI_VALUE, offsetof(track_args, target), NULL},
+    {"--camera", NULL, CLI_VALUE, offsetof(track_args, camera), NULL},
+    {"--intrinsics", NULL, CLI_VALUE, offsetof(track_args, intr), NULL},
+    {"--max-iter", NULL, CLI_VALUE, offsetof(track_args, max_iter), NULL},
+    {"--frames", NULL, CLI_VALUE, offsetof(track_args, frames), NULL},
+    {"--timeout", NULL, CLI_VALUE, offsetof(track_args, timeout), NULL},
+};
+
+/* One run: what was asked, the source, the tracker and its buffers. */
+typedef struct track_run {
+    const char *cmd;
+    track_args a;
+    src_config sc;
+    vvs_source src;
+    vvs_target t;
+    vvs_camera cam;
+    track_opts to;
+    tracker tr;
+    long max_frames, timeout_ms;
+    vvs_real *work;
+    vvs_point *pts, *tmp;
+    vvs_vec2 *pred;
+    int32_t fw, fh;
+    stats st;
+    char spec[TARGETSPEC_MAX_LEN];
+} track_run;
+
+/* What one frame gave, beside the tracker's result. */
+typedef struct frame_out {
+    double lat, age, erot, etr;
+} frame_out;
+
 static void print_pose_json(json_writer *w, const vvs_pose *p)
 {
     vvs_real v[6];
@@ -84,437 +128,481 @@ static void print_pose_json(json_writer *w, const vvs_pose *p)
     json_arr_end(w);
 }
 
-int cmd_track(int argc, char **argv)
+/* The camera: --camera / --intrinsics, or the synthetic truth. */
+static int pick_camera(track_run *r)
 {
-    const char *cmd = "track";
-    const char *target_s = NULL, *camera = NULL, *intr = NULL, *max_iter_s = NULL;
-    const char *frames_s = NULL, *timeout_s = NULL;
-    int json = 0, quiet = 0, full = 0, i, rc_exit = CLI_USAGE, opened = 0;
-    long max_frames = -1, timeout_ms = 2000;
-    src_args sa;
-    src_config sc;
-    vvs_target t;
-    vvs_camera cam;
-    track_opts to;
-    tracker tr;
-    vvs_real *work = NULL;
-    vvs_point *pts = NULL, *tmp = NULL;
-    vvs_vec2 *pred = NULL;
-    int32_t fw = 0, fh = 0, consecutive_timeouts = 0;
-    stats st;
-    char desc[256] = "", spec[TARGETSPEC_MAX_LEN];
-
-    memset(&sa, 0, sizeof sa);
-    memset(&to, 0, sizeof to);
-    memset(&tr, 0, sizeof tr);
-    for (i = 1; i < argc; i++) {
-        const char *v;
-        int r;
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            fputs(usage_head, stdout);
-            fputs(src_usage, stdout);
-            fputs(usage_tail, stdout);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-            continue;
-        }
-        if (strcmp(argv[i], "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        }
-        if (strcmp(argv[i], "--full-frame") == 0) {
-            full = 1;
-            continue;
-        }
-        if ((r = src_parse_arg(argc, argv, &i, cmd, &sa)) != 0) {
-            if (r < 0)
-                return CLI_USAGE;
-            continue;
-        }
-#define OPT(name, var)                                                                             \
-    if ((r = cli_opt(argc, argv, &i, cmd, name, &v)) != 0) {                                       \
-        if (r < 0)                                                                                 \
-            return CLI_USAGE;                                                                      \
-        var = v;                                                                                   \
-        continue;                                                                                  \
-    }
-        OPT("--target", target_s)
-        OPT("--camera", camera)
-        OPT("--intrinsics", intr)
-        OPT("--max-iter", max_iter_s)
-        OPT("--frames", frames_s)
-        OPT("--timeout", timeout_s)
-#undef OPT
-        cli_error(cmd, "unknown argument '%s' (see vvs track --help)", argv[i]);
-        return CLI_USAGE;
-    }
-
-    memset(&sc, 0, sizeof sc);
-    sc.kind = SRC_SYNTHETIC;
-    sc.render.noise_sigma = VVS_R(2.0);
-    sc.render.blur_sigma = VVS_R(0.7);
-    sc.render.seed = 1;
-    if (src_args_apply(cmd, &sa, &sc) != 0)
-        return CLI_USAGE;
-    if (!target_s) {
-        if (sc.kind != SRC_SYNTHETIC) {
-            cli_error(cmd, "--target SPEC is required (e.g. " DEFAULT_TARGET ")");
-            return CLI_USAGE;
-        }
-        target_s = DEFAULT_TARGET;
-    }
-    if (cli_parse_target(cmd, target_s, &t) != 0)
-        return CLI_USAGE;
-    if (camera || intr) {
-        if (cli_load_camera(cmd, camera, intr, &cam) != 0)
-            return CLI_USAGE;
-    } else if (sc.kind == SRC_SYNTHETIC) {
+    if (r->a.camera || r->a.intr)
+        return cli_load_camera(r->cmd, r->a.camera, r->a.intr, &r->cam);
+    if (r->sc.kind == VVS_SOURCE_SYNTHETIC) {
         scene_opts so;
         memset(&so, 0, sizeof so);
         so.model = VVS_MODEL_BROWN;
-        so.width = sc.width > 0 ? sc.width : 640;
-        so.height = sc.height > 0 ? sc.height : 480;
-        scene_truth_camera(&so, &cam);
-    } else {
-        cli_error(cmd, "--camera FILE (or --intrinsics) is required with a camera or images");
-        return CLI_USAGE;
+        so.width = r->sc.c.width > 0 ? r->sc.c.width : 640;
+        so.height = r->sc.c.height > 0 ? r->sc.c.height : 480;
+        scene_truth_camera(&so, &r->cam);
+        return 0;
     }
-    if (max_iter_s) {
+    cli_error(r->cmd, "--camera FILE (or --intrinsics) is required with a camera or images");
+    return -1;
+}
+
+/* The numeric options. */
+static int parse_numbers(track_run *r)
+{
+    const track_args *a = &r->a;
+    if (a->max_iter) {
         long n;
-        if (cli_parse_long(max_iter_s, 1, 1000000, &n) != 0) {
-            cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", max_iter_s);
-            return CLI_USAGE;
+        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
+            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
+                      a->max_iter);
+            return -1;
         }
-        to.max_iter = (int32_t)n;
+        r->to.max_iter = (int32_t)n;
     }
-    if (frames_s && cli_parse_long(frames_s, 1, 100000000L, &max_frames) != 0) {
-        cli_error(cmd, "--frames: an integer in [1, 100000000], got '%s'", frames_s);
-        return CLI_USAGE;
+    if (a->frames && cli_parse_long(a->frames, 1, 100000000L, &r->max_frames) != 0) {
+        cli_error(r->cmd, "--frames: an integer in [1, 100000000], got '%s'", a->frames);
+        return -1;
     }
-    if (timeout_s && cli_parse_long(timeout_s, 1, 3600000L, &timeout_ms) != 0) {
-        cli_error(cmd, "--timeout: milliseconds in [1, 3600000], got '%s'", timeout_s);
-        return CLI_USAGE;
+    if (a->timeout && cli_parse_long(a->timeout, 1, 3600000L, &r->timeout_ms) != 0) {
+        cli_error(r->cmd, "--timeout: milliseconds in [1, 3600000], got '%s'", a->timeout);
+        return -1;
     }
-    if (max_frames < 0 && sc.kind == SRC_SYNTHETIC)
-        max_frames = DEFAULT_SYNTH_FRAMES;
-    to.full_frame = full;
-    if (sc.kind == SRC_SYNTHETIC) {
-        if (cam.width == 0) {
-            cam.width = sc.width > 0 ? sc.width : 640;
-            cam.height = sc.height > 0 ? sc.height : 480;
-        } else if (sc.width > 0 && (sc.width != cam.width || sc.height != cam.height)) {
-            cli_error(cmd, "--size %dx%d differs from the camera's %dx%d", (int)sc.width,
-                      (int)sc.height, (int)cam.width, (int)cam.height);
-            return CLI_USAGE;
+    return 0;
+}
+
+/* Parse and check everything before the source opens: 0, CLI_PARSE_HELP
+ * or -1. */
+static int setup(track_run *r, int argc, char **argv)
+{
+    cli_table tables[2] = {CLI_TABLE(track_options, NULL), {NULL, 0, NULL}};
+    int p;
+    tables[0].args = &r->a;
+    tables[1] = src_table(&r->a.src);
+    p = cli_parse(r->cmd, argc, argv, tables, 2, NULL, NULL);
+    if (p == CLI_PARSE_HELP) {
+        fputs(usage_head, stdout);
+        fputs(src_usage, stdout);
+        fputs(usage_tail, stdout);
+        return cli_usage_check(r->cmd, usage_head, tables, 1) == 0 &&
+                       cli_usage_check(r->cmd, src_usage, tables + 1, 1) == 0
+                   ? CLI_PARSE_HELP
+                   : -1;
+    }
+    src_config_init(&r->sc);
+    if (p != CLI_PARSE_OK || src_args_apply(r->cmd, &r->a.src, &r->sc) != 0)
+        return -1;
+    if (!r->a.target) {
+        if (r->sc.kind != VVS_SOURCE_SYNTHETIC) {
+            cli_error(r->cmd, "--target SPEC is required (e.g. " DEFAULT_TARGET ")");
+            return -1;
         }
-        sc.target = t;
-        sc.cam = cam;
-    } else if (sc.width == 0 && cam.width > 0) {
-        sc.width = cam.width; /* ask the camera for the size it was calibrated at */
-        sc.height = cam.height;
+        r->a.target = DEFAULT_TARGET;
     }
+    if (cli_parse_target(r->cmd, r->a.target, &r->t) != 0 || pick_camera(r) != 0 ||
+        parse_numbers(r) != 0)
+        return -1;
+    if (r->max_frames < 0 && r->sc.kind == VVS_SOURCE_SYNTHETIC)
+        r->max_frames = DEFAULT_SYNTH_FRAMES;
+    r->to.full_frame = r->a.full;
+    if (r->sc.kind == VVS_SOURCE_SYNTHETIC) {
+        vvs_source_config *c = &r->sc.c;
+        if (r->cam.width == 0) {
+            r->cam.width = c->width > 0 ? c->width : 640;
+            r->cam.height = c->height > 0 ? c->height : 480;
+        } else if (c->width > 0 && (c->width != r->cam.width || c->height != r->cam.height)) {
+            cli_error(r->cmd, "--size %dx%d differs from the camera's %dx%d", (int)c->width,
+                      (int)c->height, (int)r->cam.width, (int)r->cam.height);
+            return -1;
+        }
+        c->synth.target = r->t;
+        c->synth.cam = r->cam;
+    } else if (r->sc.c.width == 0 && r->cam.width > 0) {
+        r->sc.c.width = r->cam.width; /* ask the camera for the size it was calibrated at */
+        r->sc.c.height = r->cam.height;
+    }
+    return 0;
+}
 
-    if (src_open(cmd, &sc, desc, sizeof desc) != 0)
-        return CLI_USAGE;
-    opened = 1;
-    pts = malloc((size_t)(t.rows * t.cols) * sizeof *pts);
-    tmp = malloc((size_t)(t.rows * t.cols) * sizeof *tmp);
-    pred = malloc((size_t)(t.rows * t.cols) * sizeof *pred);
-    if (!pts || !tmp || !pred) {
-        cli_error(cmd, "out of memory");
-        goto out;
+/* The tracker's buffers for the target. */
+static int alloc_buffers(track_run *r)
+{
+    size_t n = (size_t)(r->t.rows * r->t.cols);
+    r->pts = malloc(n * sizeof *r->pts);
+    r->tmp = malloc(n * sizeof *r->tmp);
+    r->pred = malloc(n * sizeof *r->pred);
+    if (!r->pts || !r->tmp || !r->pred) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
     }
-    targetspec_format(&t, spec, sizeof spec);
-    if (!json && !quiet) {
-        printf("track: %s, %s, camera %s %s\n", spec, desc, vvs_model_name(cam.model),
-               camera ? camera : intr ? "--intrinsics" : "(synthetic truth)");
-        printf("%6s %9s %-8s %8s %4s %8s  %-30s %-26s%s\n", "seq", "t [s]", "state", "rms px",
-               "it", "lat ms", "t [m]", "r [rad]",
-               sc.kind == SRC_SYNTHETIC ? "  err deg    mm" : "");
-    }
-    memset(&st, 0, sizeof st);
-    g_stop = 0;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    st.t_first = cli_now_ms();
+    return 0;
+}
 
-    while (!g_stop && (max_frames < 0 || st.frames < max_frames)) {
-        src_frame f;
-        track_result r;
+/* A frame wider than any before: grow the workspace, (re)start the
+ * tracker.  0 or -1 (message printed). */
+static int fit_frame(track_run *r, const vvs_image *img)
+{
+    vvs_err e = VVS_OK;
+    size_t wl = TRACK_WORK_LEN(img->width, r->t.rows, r->t.cols);
+    vvs_real *nw = realloc(r->work, wl * sizeof *r->work);
+    if (!nw) {
+        cli_error(r->cmd, "out of memory");
+        return -1;
+    }
+    r->work = nw;
+    r->fw = img->width;
+    r->fh = img->height;
+    if (r->st.frames == 0) {
+        e = tracker_init(&r->tr, &r->t, &r->cam, &r->to, r->work, wl, r->pts, r->tmp, r->pred,
+                         r->t.rows * r->t.cols);
+    } else {
+        r->tr.work = r->work;
+        r->tr.work_len = wl;
+        tracker_reset(&r->tr);
+    }
+    if (e != VVS_OK) {
+        cli_error(r->cmd, "cannot set up the tracker: %s", vvs_strerror(e));
+        return -1;
+    }
+    if (r->cam.width > 0 && (r->cam.width != img->width || r->cam.height != img->height))
+        fprintf(stderr, "vvs track: warning: frames are %dx%d but the camera was "
+                        "calibrated at %dx%d\n",
+                (int)img->width, (int)img->height, (int)r->cam.width, (int)r->cam.height);
+    return 0;
+}
+
+/* Add frame f's outcome to the statistics; o receives its numbers. */
+static void account(track_run *r, const vvs_source_frame *f, const track_result *tres,
+                    frame_out *o)
+{
+    stats *st = &r->st;
+    double t_pose = cli_now_ms();
+    o->lat = t_pose - f->t_ms;
+    o->age = o->erot = o->etr = -1.0;
+    if (r->sc.kind == VVS_SOURCE_V4L2 || r->sc.kind == VVS_SOURCE_LIBCAMERA)
+        o->age = t_pose - (double)f->timestamp_ns * 1e-6;
+    st->frames++;
+    st->dropped += (long)f->dropped;
+    st->lat_sum += o->lat;
+    st->cap_sum += f->acquire_ms;
+    if (o->lat > st->lat_max)
+        st->lat_max = o->lat;
+    if (o->age >= 0.0 && o->age < 1e7) {
+        st->age_sum += o->age;
+        if (o->age > st->age_max)
+            st->age_max = o->age;
+    }
+    if (tres->state == TRACK_LOST) {
+        st->lost++;
+        return;
+    }
+    if (tres->state == TRACK_TRACKED)
+        st->tracked++;
+    else
+        st->detected++;
+    st->windowed += tres->windowed;
+    st->iters_sum += tres->iterations;
+    if (tres->iterations > st->iters_max)
+        st->iters_max = tres->iterations;
+    if (f->has_truth) {
+        vvs_real a, dd;
+        vvs_pose_distance(&tres->pose, &f->truth, &a, &dd);
+        o->erot = (double)a * 57.29577951308232;
+        o->etr = (double)dd * 1e3;
+        st->with_truth++;
+        st->rot_sum += o->erot;
+        st->tr_sum += o->etr;
+        if (o->erot > st->rot_max)
+            st->rot_max = o->erot;
+        if (o->etr > st->tr_max)
+            st->tr_max = o->etr;
+    }
+}
+
+/* One JSON object for the frame.  0, or -1 when writing failed. */
+static int print_frame_json(const vvs_source_frame *f, const track_result *t, const frame_out *o)
+{
+    int lost = t->state == TRACK_LOST;
+    json_writer w;
+    json_init(&w, stdout, 0);
+    json_obj_begin(&w);
+    json_key(&w, "seq");
+    json_int(&w, (long)f->sequence);
+    json_key(&w, "t");
+    json_num(&w, (double)f->timestamp_ns * 1e-9);
+    if (f->path) {
+        json_key(&w, "file");
+        json_str(&w, f->path);
+    }
+    json_key(&w, "state");
+    json_str(&w, track_state_name(t->state));
+    json_key(&w, "status");
+    json_str(&w, cli_status_name(t->status));
+    json_key(&w, "pose");
+    if (!lost)
+        print_pose_json(&w, &t->pose);
+    else
+        json_null(&w);
+    json_key(&w, "rms_px");
+    json_num(&w, !lost ? (double)t->err.rms_px : (double)NAN);
+    json_key(&w, "max_px");
+    json_num(&w, !lost ? (double)t->err.max_px : (double)NAN);
+    json_key(&w, "iterations");
+    json_int(&w, (long)t->iterations);
+    json_key(&w, "termination");
+    json_str(&w, cli_term_name(t->termination));
+    json_key(&w, "windowed");
+    json_bool(&w, t->windowed);
+    json_key(&w, "latency_ms");
+    json_num(&w, o->lat);
+    json_key(&w, "capture_ms");
+    json_num(&w, f->acquire_ms);
+    if (o->age >= 0.0) {
+        json_key(&w, "age_ms");
+        json_num(&w, o->age);
+    }
+    if (f->has_truth) {
+        json_key(&w, "truth");
+        print_pose_json(&w, &f->truth);
+        json_key(&w, "err_rot_deg");
+        json_num(&w, o->erot >= 0.0 ? o->erot : (double)NAN);
+        json_key(&w, "err_trans_mm");
+        json_num(&w, o->etr >= 0.0 ? o->etr : (double)NAN);
+    }
+    json_obj_end(&w);
+    return json_end(&w) == VVS_OK ? 0 : -1;
+}
+
+/* The frame's line of the report. */
+static void print_frame_text(const vvs_source_frame *f, const track_result *t,
+                             const frame_out *o)
+{
+    vvs_real v[6];
+    printf("%6lu %9.3f %-8s", (unsigned long)f->sequence, (double)f->timestamp_ns * 1e-9,
+           track_state_name(t->state));
+    if (t->state == TRACK_LOST) {
+        printf(" %8s %4s %8.2f  %s", "-", "-", o->lat,
+               t->status == VVS_ERR_NOT_FOUND ? "target not found" : vvs_strerror(t->status));
+    } else {
+        vvs_pose_to_vec(&t->pose, v);
+        printf(" %8.4f %4d %8.2f  % .5f % .5f % .5f  % .5f % .5f % .5f", (double)t->err.rms_px,
+               (int)t->iterations, o->lat, (double)v[0], (double)v[1], (double)v[2],
+               (double)v[3], (double)v[4], (double)v[5]);
+        if (f->has_truth)
+            printf("  %7.4f %6.3f", o->erot, o->etr);
+    }
+    if (f->path)
+        printf("  %s", f->path);
+    putchar('\n');
+}
+
+/* Track frame f and print it.  0, or -1 (message printed). */
+static int track_frame(track_run *r, vvs_source_frame *f)
+{
+    track_result tres;
+    frame_out o;
+    if (f->image.width > r->fw && fit_frame(r, &f->image) != 0)
+        return -1;
+    tracker_step(&r->tr, &f->image, SIZE_MAX, &tres);
+    account(r, f, &tres, &o);
+    if (r->a.json) {
+        if (print_frame_json(f, &tres, &o) != 0) {
+            cli_error(r->cmd, "writing the JSON output failed");
+            return -1;
+        }
+    } else if (!r->a.quiet) {
+        print_frame_text(f, &tres, &o);
+    }
+    return 0;
+}
+
+/* Frames until the end, the frame budget or a signal: 0, or -1. */
+static int run_loop(track_run *r)
+{
+    int32_t consecutive_timeouts = 0;
+    while (!g_stop && (r->max_frames < 0 || r->st.frames < r->max_frames)) {
+        vvs_source_frame f;
         diag d;
-        double t_pose, lat, age = -1.0, erot = -1.0, etr = -1.0;
-        vvs_err e = src_next(&f, (int32_t)timeout_ms, &d);
-        if (e == VVS_ERR_NOT_FOUND && sc.kind == SRC_IMAGES)
+        int rc;
+        vvs_err e = vvs_source_next(&r->src, (int32_t)r->timeout_ms, &f, &d);
+        if (e == VVS_ERR_NOT_FOUND && r->sc.kind == VVS_SOURCE_FILES)
             break; /* end of the files */
         if (e == VVS_ERR_TIMEOUT || e == VVS_ERR_AGAIN) {
-            st.timeouts++;
+            r->st.timeouts++;
             if (++consecutive_timeouts >= MAX_TIMEOUTS) {
-                cli_error(cmd, "no frame for %d x %ld ms: giving up", MAX_TIMEOUTS, timeout_ms);
-                goto out;
+                cli_error(r->cmd, "no frame for %d x %ld ms: giving up", MAX_TIMEOUTS,
+                          r->timeout_ms);
+                return -1;
             }
             continue;
         }
         if (e != VVS_OK) {
             if (f.path)
-                cli_diag(cmd, f.path, &d);
+                cli_diag(r->cmd, f.path, &d);
             else
-                cli_error(cmd, "frame source: %s", vvs_strerror(e));
-            goto out;
+                cli_error(r->cmd, "frame source: %s", vvs_strerror(e));
+            return -1;
         }
         consecutive_timeouts = 0;
-        if (f.image.width > fw) {
-            vvs_real *nw;
-            size_t wl = TRACK_WORK_LEN(f.image.width, t.rows, t.cols);
-            nw = realloc(work, wl * sizeof *work);
-            if (!nw) {
-                src_release(&f);
-                cli_error(cmd, "out of memory");
-                goto out;
-            }
-            work = nw;
-            fw = f.image.width;
-            fh = f.image.height;
-            if (st.frames == 0) {
-                e = tracker_init(&tr, &t, &cam, &to, work, wl, pts, tmp, pred, t.rows * t.cols);
-            } else {
-                tr.work = work;
-                tr.work_len = wl;
-                tracker_reset(&tr);
-            }
-            if (e != VVS_OK) {
-                src_release(&f);
-                cli_error(cmd, "cannot set up the tracker: %s", vvs_strerror(e));
-                goto out;
-            }
-            if (cam.width > 0 && (cam.width != f.image.width || cam.height != f.image.height))
-                fprintf(stderr, "vvs track: warning: frames are %dx%d but the camera was "
-                                "calibrated at %dx%d\n",
-                        (int)f.image.width, (int)f.image.height, (int)cam.width, (int)cam.height);
-        }
-        tracker_step(&tr, &f.image, SIZE_MAX, &r);
-        t_pose = cli_now_ms();
-        lat = t_pose - f.t_ms;
-        if (sc.kind == SRC_V4L2 || sc.kind == SRC_LIBCAMERA)
-            age = t_pose - (double)f.timestamp_ns * 1e-6;
-        st.frames++;
-        st.dropped += (long)f.dropped;
-        st.lat_sum += lat;
-        st.cap_sum += f.acquire_ms;
-        if (lat > st.lat_max)
-            st.lat_max = lat;
-        if (age >= 0.0 && age < 1e7) {
-            st.age_sum += age;
-            if (age > st.age_max)
-                st.age_max = age;
-        }
-        if (r.state == TRACK_LOST) {
-            st.lost++;
-        } else {
-            if (r.state == TRACK_TRACKED)
-                st.tracked++;
-            else
-                st.detected++;
-            st.windowed += r.windowed;
-            st.iters_sum += r.iterations;
-            if (r.iterations > st.iters_max)
-                st.iters_max = r.iterations;
-            if (f.has_truth) {
-                vvs_real a, dd;
-                vvs_pose_distance(&r.pose, &f.truth, &a, &dd);
-                erot = (double)a * 57.29577951308232;
-                etr = (double)dd * 1e3;
-                st.with_truth++;
-                st.rot_sum += erot;
-                st.tr_sum += etr;
-                if (erot > st.rot_max)
-                    st.rot_max = erot;
-                if (etr > st.tr_max)
-                    st.tr_max = etr;
-            }
-        }
-        if (json) {
-            json_writer w;
-            json_init(&w, stdout, 0);
-            json_obj_begin(&w);
-            json_key(&w, "seq");
-            json_int(&w, (long)f.sequence);
-            json_key(&w, "t");
-            json_num(&w, (double)f.timestamp_ns * 1e-9);
-            if (f.path) {
-                json_key(&w, "file");
-                json_str(&w, f.path);
-            }
-            json_key(&w, "state");
-            json_str(&w, track_state_name(r.state));
-            json_key(&w, "status");
-            json_str(&w, cli_status_name(r.status));
-            json_key(&w, "pose");
-            if (r.state != TRACK_LOST)
-                print_pose_json(&w, &r.pose);
-            else
-                json_null(&w);
-            json_key(&w, "rms_px");
-            json_num(&w, r.state != TRACK_LOST ? (double)r.err.rms_px : (double)NAN);
-            json_key(&w, "max_px");
-            json_num(&w, r.state != TRACK_LOST ? (double)r.err.max_px : (double)NAN);
-            json_key(&w, "iterations");
-            json_int(&w, (long)r.iterations);
-            json_key(&w, "termination");
-            json_str(&w, cli_term_name(r.termination));
-            json_key(&w, "windowed");
-            json_bool(&w, r.windowed);
-            json_key(&w, "latency_ms");
-            json_num(&w, lat);
-            json_key(&w, "capture_ms");
-            json_num(&w, f.acquire_ms);
-            if (age >= 0.0) {
-                json_key(&w, "age_ms");
-                json_num(&w, age);
-            }
-            if (f.has_truth) {
-                json_key(&w, "truth");
-                print_pose_json(&w, &f.truth);
-                json_key(&w, "err_rot_deg");
-                json_num(&w, erot >= 0.0 ? erot : (double)NAN);
-                json_key(&w, "err_trans_mm");
-                json_num(&w, etr >= 0.0 ? etr : (double)NAN);
-            }
-            json_obj_end(&w);
-            if (json_end(&w) != VVS_OK) {
-                src_release(&f);
-                cli_error(cmd, "writing the JSON output failed");
-                goto out;
-            }
-        } else if (!quiet) {
-            vvs_real v[6];
-            printf("%6lu %9.3f %-8s", (unsigned long)f.sequence, (double)f.timestamp_ns * 1e-9,
-                   track_state_name(r.state));
-            if (r.state == TRACK_LOST) {
-                printf(" %8s %4s %8.2f  %s", "-", "-", lat,
-                       r.status == VVS_ERR_NOT_FOUND ? "target not found" : vvs_strerror(r.status));
-            } else {
-                vvs_pose_to_vec(&r.pose, v);
-                printf(" %8.4f %4d %8.2f  % .5f % .5f % .5f  % .5f % .5f % .5f", (double)r.err.rms_px,
-                       (int)r.iterations, lat, (double)v[0], (double)v[1], (double)v[2],
-                       (double)v[3], (double)v[4], (double)v[5]);
-                if (f.has_truth)
-                    printf("  %7.4f %6.3f", erot, etr);
-            }
-            if (f.path)
-                printf("  %s", f.path);
-            putchar('\n');
-        }
-        src_release(&f);
+        rc = track_frame(r, &f);
+        vvs_source_release(&r->src, &f);
+        if (rc != 0)
+            return -1;
     }
-    st.t_last = cli_now_ms();
-    {
-        long posed = st.detected + st.tracked;
-        double wall = st.t_last - st.t_first;
-        double fps = wall > 0.0 ? 1e3 * (double)st.frames / wall : 0.0;
-        double mlat = st.frames ? st.lat_sum / (double)st.frames : 0.0;
-        double mcap = st.frames ? st.cap_sum / (double)st.frames : 0.0;
-        if (json) {
-            json_writer w;
-            json_init(&w, stdout, 0);
-            json_obj_begin(&w);
-            json_key(&w, "summary");
-            json_obj_begin(&w);
-            json_key(&w, "target");
-            json_str(&w, spec);
-            json_key(&w, "source");
-            json_str(&w, desc);
-            json_key(&w, "image_size");
-            json_arr_begin_flat(&w);
-            json_int(&w, (long)fw);
-            json_int(&w, (long)fh);
-            json_arr_end(&w);
-            json_key(&w, "frames");
-            json_int(&w, st.frames);
-            json_key(&w, "detected");
-            json_int(&w, st.detected);
-            json_key(&w, "tracked");
-            json_int(&w, st.tracked);
-            json_key(&w, "lost");
-            json_int(&w, st.lost);
-            json_key(&w, "windowed");
-            json_int(&w, st.windowed);
-            json_key(&w, "timeouts");
-            json_int(&w, st.timeouts);
-            json_key(&w, "dropped");
-            json_int(&w, st.dropped);
-            json_key(&w, "max_iter");
-            json_int(&w, (long)tr.opts.max_iter);
-            json_key(&w, "iterations_mean");
-            json_num(&w, posed ? (double)st.iters_sum / (double)posed : 0.0);
-            json_key(&w, "iterations_max");
-            json_int(&w, st.iters_max);
-            json_key(&w, "latency_ms_mean");
-            json_num(&w, mlat);
-            json_key(&w, "latency_ms_max");
-            json_num(&w, st.lat_max);
-            json_key(&w, "capture_ms_mean");
-            json_num(&w, mcap);
-            if (st.age_sum > 0.0) {
-                json_key(&w, "age_ms_mean");
-                json_num(&w, st.age_sum / (double)st.frames);
-            }
-            json_key(&w, "fps");
-            json_num(&w, fps);
-            json_key(&w, "processing_fps");
-            json_num(&w, mlat > 0.0 ? 1e3 / mlat : 0.0);
-            if (st.with_truth) {
-                json_key(&w, "err_rot_deg_mean");
-                json_num(&w, st.rot_sum / (double)st.with_truth);
-                json_key(&w, "err_rot_deg_max");
-                json_num(&w, st.rot_max);
-                json_key(&w, "err_trans_mm_mean");
-                json_num(&w, st.tr_sum / (double)st.with_truth);
-                json_key(&w, "err_trans_mm_max");
-                json_num(&w, st.tr_max);
-            }
-            json_obj_end(&w);
-            json_obj_end(&w);
-            if (json_end(&w) != VVS_OK) {
-                cli_error(cmd, "writing the JSON output failed");
-                goto out;
-            }
-        } else {
-            printf("summary: %ld frames %dx%d: %ld detected, %ld tracked (%ld found in the "
-                   "window), %ld lost",
-                   st.frames, (int)fw, (int)fh, st.detected, st.tracked, st.windowed, st.lost);
-            if (st.timeouts || st.dropped)
-                printf(", %ld timeouts, %ld dropped by the port", st.timeouts, st.dropped);
-            printf("\niterations: mean %.2f, max %ld (budget %d per tracked frame)\n",
-                   posed ? (double)st.iters_sum / (double)posed : 0.0, st.iters_max,
-                   (int)tr.opts.max_iter);
-            printf("latency (frame in hand -> pose): mean %.3f ms, max %.3f ms (%.0f frames/s of "
-                   "processing)\n",
-                   mlat, st.lat_max, mlat > 0.0 ? 1e3 / mlat : 0.0);
-            if (st.age_sum > 0.0)
-                printf("latency (capture timestamp -> pose): mean %.3f ms, max %.3f ms\n",
-                       st.age_sum / (double)st.frames, st.age_max);
-            printf("throughput: %.1f frames/s over %.2f s (%s %.3f ms per frame)\n", fps,
-                   wall * 1e-3, sc.kind == SRC_SYNTHETIC ? "rendering" : "capture", mcap);
-            if (st.with_truth)
-                printf("pose error vs truth: rotation mean %.5f deg, max %.5f deg; translation "
-                       "mean %.4f mm, max %.4f mm\n",
-                       st.rot_sum / (double)st.with_truth, st.rot_max,
-                       st.tr_sum / (double)st.with_truth, st.tr_max);
-        }
-        rc_exit = posed > 0 ? CLI_OK : CLI_SOLVE_FAILED;
-        if (posed == 0)
-            cli_error(cmd, "no frame gave a pose (%ld frames)", st.frames);
+    return 0;
+}
+
+static void json_stat(json_writer *w, const char *key, double v)
+{
+    json_key(w, key);
+    json_num(w, v);
+}
+
+static void json_count(json_writer *w, const char *key, long v)
+{
+    json_key(w, key);
+    json_int(w, v);
+}
+
+/* The summary object.  0, or -1 when writing failed. */
+static int print_summary_json(const track_run *r, double wall)
+{
+    const stats *st = &r->st;
+    long posed = st->detected + st->tracked;
+    double mlat = st->frames ? st->lat_sum / (double)st->frames : 0.0;
+    json_writer w;
+    json_init(&w, stdout, 0);
+    json_obj_begin(&w);
+    json_key(&w, "summary");
+    json_obj_begin(&w);
+    json_key(&w, "target");
+    json_str(&w, r->spec);
+    json_key(&w, "source");
+    json_str(&w, r->src.desc);
+    json_key(&w, "image_size");
+    json_arr_begin_flat(&w);
+    json_int(&w, (long)r->fw);
+    json_int(&w, (long)r->fh);
+    json_arr_end(&w);
+    json_count(&w, "frames", st->frames);
+    json_count(&w, "detected", st->detected);
+    json_count(&w, "tracked", st->tracked);
+    json_count(&w, "lost", st->lost);
+    json_count(&w, "windowed", st->windowed);
+    json_count(&w, "timeouts", st->timeouts);
+    json_count(&w, "dropped", st->dropped);
+    json_count(&w, "max_iter", (long)r->tr.opts.max_iter);
+    json_stat(&w, "iterations_mean", posed ? (double)st->iters_sum / (double)posed : 0.0);
+    json_count(&w, "iterations_max", st->iters_max);
+    json_stat(&w, "latency_ms_mean", mlat);
+    json_stat(&w, "latency_ms_max", st->lat_max);
+    json_stat(&w, "capture_ms_mean", st->frames ? st->cap_sum / (double)st->frames : 0.0);
+    if (st->age_sum > 0.0)
+        json_stat(&w, "age_ms_mean", st->age_sum / (double)st->frames);
+    json_stat(&w, "fps", wall > 0.0 ? 1e3 * (double)st->frames / wall : 0.0);
+    json_stat(&w, "processing_fps", mlat > 0.0 ? 1e3 / mlat : 0.0);
+    if (st->with_truth) {
+        json_stat(&w, "err_rot_deg_mean", st->rot_sum / (double)st->with_truth);
+        json_stat(&w, "err_rot_deg_max", st->rot_max);
+        json_stat(&w, "err_trans_mm_mean", st->tr_sum / (double)st->with_truth);
+        json_stat(&w, "err_trans_mm_max", st->tr_max);
     }
-out:
-    if (opened)
-        src_close();
+    json_obj_end(&w);
+    json_obj_end(&w);
+    return json_end(&w) == VVS_OK ? 0 : -1;
+}
+
+static void print_summary_text(const track_run *r, double wall)
+{
+    const stats *st = &r->st;
+    long posed = st->detected + st->tracked;
+    double fps = wall > 0.0 ? 1e3 * (double)st->frames / wall : 0.0;
+    double mlat = st->frames ? st->lat_sum / (double)st->frames : 0.0;
+    double mcap = st->frames ? st->cap_sum / (double)st->frames : 0.0;
+    printf("summary: %ld frames %dx%d: %ld detected, %ld tracked (%ld found in the "
+           "window), %ld lost",
+           st->frames, (int)r->fw, (int)r->fh, st->detected, st->tracked, st->windowed, st->lost);
+    if (st->timeouts || st->dropped)
+        printf(", %ld timeouts, %ld dropped by the port", st->timeouts, st->dropped);
+    printf("\niterations: mean %.2f, max %ld (budget %d per tracked frame)\n",
+           posed ? (double)st->iters_sum / (double)posed : 0.0, st->iters_max,
+           (int)r->tr.opts.max_iter);
+    printf("latency (frame in hand -> pose): mean %.3f ms, max %.3f ms (%.0f frames/s of "
+           "processing)\n",
+           mlat, st->lat_max, mlat > 0.0 ? 1e3 / mlat : 0.0);
+    if (st->age_sum > 0.0)
+        printf("latency (capture timestamp -> pose): mean %.3f ms, max %.3f ms\n",
+               st->age_sum / (double)st->frames, st->age_max);
+    printf("throughput: %.1f frames/s over %.2f s (%s %.3f ms per frame)\n", fps, wall * 1e-3,
+           r->sc.kind == VVS_SOURCE_SYNTHETIC ? "rendering" : "capture", mcap);
+    if (st->with_truth)
+        printf("pose error vs truth: rotation mean %.5f deg, max %.5f deg; translation "
+               "mean %.4f mm, max %.4f mm\n",
+               st->rot_sum / (double)st->with_truth, st->rot_max,
+               st->tr_sum / (double)st->with_truth, st->tr_max);
+}
+
+static void print_header(const track_run *r)
+{
+    const track_args *a = &r->a;
+    printf("track: %s, %s, camera %s %s\n", r->spec, r->src.desc, vvs_model_name(r->cam.model),
+           a->camera ? a->camera : a->intr ? "--intrinsics" : "(synthetic truth)");
+    printf("%6s %9s %-8s %8s %4s %8s  %-30s %-26s%s\n", "seq", "t [s]", "state", "rms px", "it",
+           "lat ms", "t [m]", "r [rad]",
+           r->sc.kind == VVS_SOURCE_SYNTHETIC ? "  err deg    mm" : "");
+}
+
+/* Open, track every frame, summarise: the exit status. */
+static int run(track_run *r)
+{
+    long posed;
+    double wall;
+    if (src_open(r->cmd, &r->sc, &r->src) != 0)
+        return CLI_USAGE;
+    if (alloc_buffers(r) != 0)
+        return CLI_USAGE;
+    targetspec_format(&r->t, r->spec, sizeof r->spec);
+    if (!r->a.json && !r->a.quiet)
+        print_header(r);
+    g_stop = 0;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    r->st.t_first = cli_now_ms();
+    if (run_loop(r) != 0)
+        return CLI_USAGE;
+    r->st.t_last = cli_now_ms();
+    wall = r->st.t_last - r->st.t_first;
+    if (r->a.json) {
+        if (print_summary_json(r, wall) != 0) {
+            cli_error(r->cmd, "writing the JSON output failed");
+            return CLI_USAGE;
+        }
+    } else {
+        print_summary_text(r, wall);
+    }
+    posed = r->st.detected + r->st.tracked;
+    if (posed == 0)
+        cli_error(r->cmd, "no frame gave a pose (%ld frames)", r->st.frames);
+    return posed > 0 ? CLI_OK : CLI_SOLVE_FAILED;
+}
+
+int cmd_track(int argc, char **argv)
+{
+    static track_run r; /* large (the source's port contexts): one per run */
+    int rc, p;
+    memset(&r, 0, sizeof r);
+    r.cmd = "track";
+    r.max_frames = -1;
+    r.timeout_ms = 2000;
+    p = setup(&r, argc, argv);
+    if (p != CLI_PARSE_OK)
+        return p == CLI_PARSE_HELP ? CLI_OK : CLI_USAGE;
+    rc = run(&r);
+    vvs_source_close(&r.src);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    free(work);
-    free(pts);
-    free(tmp);
-    free(pred);
-    return rc_exit;
+    free(r.work);
+    free(r.pts);
+    free(r.tmp);
+    free(r.pred);
+    return rc;
 }

@@ -1,22 +1,9 @@
-/* source.c - frame sources of the tool (see source.h). */
-#define _POSIX_C_SOURCE 200809L /* glob, readlink, dlopen */
+/* source.c - the tool's frame-source options (see source.h). */
 #include "source.h"
 
-#include <glob.h>
-#include <stdlib.h>
+#include <stddef.h>
+#include <stdio.h>
 #include <string.h>
-
-#include "image_io.h"
-#include "vvs/capture_fake.h"
-#include "vvs/capture_v4l2.h"
-#ifdef VVS_WITH_LIBCAMERA
-#include <dlfcn.h>
-#include <unistd.h>
-#include "vvs/capture_libcamera.h"
-#define LIBCAMERA_MODULE "vvs-libcamera.so"
-#endif
-
-#define MJPEG_MAX_PIXELS (4096u * 2160u)
 
 const char src_usage[] =
     "  --synthetic          a rendered moving target with known truth (the default)\n"
@@ -32,56 +19,98 @@ const char src_usage[] =
     "  --speed X            synthetic: motion speed factor (default 1)\n"
     "  --supersample N      synthetic: samples per pixel side on edge pixels (default 8)\n";
 
-int src_parse_arg(int argc, char **argv, int *i, const char *cmd, src_args *a)
+static int pick(void *args, vvs_source_kind kind, const char *name)
 {
-    const char *v;
-    int r;
-    if (strcmp(argv[*i], "--synthetic") == 0) {
-        a->nsources++;
-        a->kind = SRC_SYNTHETIC;
-        return 1;
+    src_args *a = args;
+    a->nsources++;
+    a->kind = kind;
+    a->name = name;
+    return 0;
+}
+
+static int set_synthetic(void *a, const char *v)
+{
+    (void)v;
+    return pick(a, VVS_SOURCE_SYNTHETIC, NULL);
+}
+static int set_device(void *a, const char *v) { return pick(a, VVS_SOURCE_V4L2, v); }
+static int set_libcamera(void *a, const char *v) { return pick(a, VVS_SOURCE_LIBCAMERA, v); }
+static int set_images(void *a, const char *v) { return pick(a, VVS_SOURCE_FILES, v); }
+
+static const cli_option src_options[] = {
+    {"--synthetic", NULL, CLI_FLAG, 0, set_synthetic},
+    {"--libcamera", NULL, CLI_OPTIONAL, 0, set_libcamera},
+    {"--device", NULL, CLI_VALUE, 0, set_device},
+    {"--images", NULL, CLI_VALUE, 0, set_images},
+    {"--size", NULL, CLI_VALUE, offsetof(src_args, size), NULL},
+    {"--fps", NULL, CLI_VALUE, offsetof(src_args, fps), NULL},
+    {"--noise", NULL, CLI_VALUE, offsetof(src_args, noise), NULL},
+    {"--blur", NULL, CLI_VALUE, offsetof(src_args, blur), NULL},
+    {"--seed", NULL, CLI_VALUE, offsetof(src_args, seed), NULL},
+    {"--speed", NULL, CLI_VALUE, offsetof(src_args, speed), NULL},
+    {"--supersample", NULL, CLI_VALUE, offsetof(src_args, supersample), NULL},
+};
+
+cli_table src_table(src_args *a)
+{
+    cli_table t = CLI_TABLE(src_options, NULL);
+    t.args = a;
+    return t;
+}
+
+void src_config_init(src_config *c)
+{
+    memset(c, 0, sizeof *c);
+    c->kind = VVS_SOURCE_SYNTHETIC;
+    c->c.synth.render.noise_sigma = VVS_R(2.0);
+    c->c.synth.render.blur_sigma = VVS_R(0.7);
+    c->c.synth.render.seed = 1;
+}
+
+/* --noise, --blur: the synthetic render options. */
+static int apply_render(const char *cmd, const src_args *a, vvs_render_opts *r)
+{
+    if (a->noise && (cli_parse_reals(a->noise, &r->noise_sigma, 1) != 0 ||
+                     r->noise_sigma < VVS_R(0.0) || r->noise_sigma > VVS_R(100.0))) {
+        cli_error(cmd, "--noise: grey levels in [0, 100], got '%s'", a->noise);
+        return -1;
     }
-    if (strcmp(argv[*i], "--libcamera") == 0 || strncmp(argv[*i], "--libcamera=", 12) == 0) {
-        a->nsources++;
-        a->kind = SRC_LIBCAMERA;
-        a->name = NULL;
-        if (argv[*i][11] == '=')
-            a->name = argv[*i] + 12;
-        else if (*i + 1 < argc && argv[*i + 1][0] != '-')
-            a->name = argv[++*i];
-        return 1;
+    if (a->blur && (cli_parse_reals(a->blur, &r->blur_sigma, 1) != 0 ||
+                    r->blur_sigma < VVS_R(0.0) ||
+                    r->blur_sigma * VVS_R(3.0) > (vvs_real)VVS_RENDER_MAX_BLUR_RADIUS)) {
+        cli_error(cmd, "--blur: pixels in [0, %g], got '%s'",
+                  (double)VVS_RENDER_MAX_BLUR_RADIUS / 3.0, a->blur);
+        return -1;
     }
-#define OPT(nm, var)                                                                              \
-    if ((r = cli_opt(argc, argv, i, cmd, nm, &v)) != 0) {                                         \
-        if (r < 0)                                                                                \
-            return -1;                                                                            \
-        var = v;                                                                                  \
-        return 1;                                                                                 \
-    }
-    if ((r = cli_opt(argc, argv, i, cmd, "--device", &v)) != 0) {
-        if (r < 0)
+    return 0;
+}
+
+/* --seed, --supersample, --speed. */
+static int apply_synth(const char *cmd, const src_args *a, vvs_source_synth *s)
+{
+    long n;
+    vvs_real x;
+    if (a->seed) {
+        if (cli_parse_long(a->seed, 0, 2147483647L, &n) != 0) {
+            cli_error(cmd, "--seed: an integer in [0, 2147483647], got '%s'", a->seed);
             return -1;
-        a->nsources++;
-        a->kind = SRC_V4L2;
-        a->name = v;
-        return 1;
+        }
+        s->render.seed = (uint64_t)n;
     }
-    if ((r = cli_opt(argc, argv, i, cmd, "--images", &v)) != 0) {
-        if (r < 0)
+    if (a->supersample) {
+        if (cli_parse_long(a->supersample, 1, 16, &n) != 0) {
+            cli_error(cmd, "--supersample: an integer in [1, 16], got '%s'", a->supersample);
             return -1;
-        a->nsources++;
-        a->kind = SRC_IMAGES;
-        a->name = v;
-        return 1;
+        }
+        s->render.supersample = (int32_t)n;
     }
-    OPT("--size", a->size)
-    OPT("--fps", a->fps)
-    OPT("--noise", a->noise)
-    OPT("--blur", a->blur)
-    OPT("--seed", a->seed)
-    OPT("--speed", a->speed)
-    OPT("--supersample", a->supersample)
-#undef OPT
+    if (a->speed) {
+        if (cli_parse_reals(a->speed, &x, 1) != 0 || !(x > VVS_R(0.0)) || x > VVS_R(100.0)) {
+            cli_error(cmd, "--speed: a factor in (0, 100], got '%s'", a->speed);
+            return -1;
+        }
+        s->motion.speed = (double)x;
+    }
     return 0;
 }
 
@@ -95,7 +124,7 @@ int src_args_apply(const char *cmd, const src_args *a, src_config *c)
         c->kind = a->kind;
         c->name = a->name;
     }
-    if (a->size && cli_parse_size(a->size, &c->width, &c->height) != 0) {
+    if (a->size && cli_parse_size(a->size, &c->c.width, &c->c.height) != 0) {
         cli_error(cmd, "--size: WxH with sides in [1, 32768], got '%s'", a->size);
         return -1;
     }
@@ -105,373 +134,30 @@ int src_args_apply(const char *cmd, const src_args *a, src_config *c)
             cli_error(cmd, "--fps: an integer in [1, 1000], got '%s'", a->fps);
             return -1;
         }
-        c->fps = (uint32_t)n;
-        c->motion.fps = (double)n;
+        c->c.fps = (uint32_t)n;
+        c->c.synth.motion.fps = (double)n;
     }
-    if ((a->noise || a->blur || a->seed || a->speed || a->supersample) && c->kind != SRC_SYNTHETIC) {
+    if ((a->noise || a->blur || a->seed || a->speed || a->supersample) &&
+        c->kind != VVS_SOURCE_SYNTHETIC) {
         cli_error(cmd, "--noise, --blur, --seed, --speed and --supersample apply to --synthetic "
                        "only");
         return -1;
     }
-    if (a->noise && (cli_parse_reals(a->noise, &c->render.noise_sigma, 1) != 0 ||
-                     c->render.noise_sigma < VVS_R(0.0) || c->render.noise_sigma > VVS_R(100.0))) {
-        cli_error(cmd, "--noise: grey levels in [0, 100], got '%s'", a->noise);
+    if (apply_render(cmd, a, &c->c.synth.render) != 0)
         return -1;
-    }
-    if (a->blur && (cli_parse_reals(a->blur, &c->render.blur_sigma, 1) != 0 ||
-                    c->render.blur_sigma < VVS_R(0.0) ||
-                    c->render.blur_sigma * VVS_R(3.0) > (vvs_real)VVS_RENDER_MAX_BLUR_RADIUS)) {
-        cli_error(cmd, "--blur: pixels in [0, %g], got '%s'",
-                  (double)VVS_RENDER_MAX_BLUR_RADIUS / 3.0, a->blur);
-        return -1;
-    }
-    if (a->seed) {
-        long n;
-        if (cli_parse_long(a->seed, 0, 2147483647L, &n) != 0) {
-            cli_error(cmd, "--seed: an integer in [0, 2147483647], got '%s'", a->seed);
-            return -1;
-        }
-        c->render.seed = (uint64_t)n;
-    }
-    if (a->supersample) {
-        long n;
-        if (cli_parse_long(a->supersample, 1, 16, &n) != 0) {
-            cli_error(cmd, "--supersample: an integer in [1, 16], got '%s'", a->supersample);
-            return -1;
-        }
-        c->render.supersample = (int32_t)n;
-    }
-    if (a->speed) {
-        vvs_real x;
-        if (cli_parse_reals(a->speed, &x, 1) != 0 || !(x > VVS_R(0.0)) || x > VVS_R(100.0)) {
-            cli_error(cmd, "--speed: a factor in (0, 100], got '%s'", a->speed);
-            return -1;
-        }
-        c->motion.speed = (double)x;
-    }
-    return 0;
+    return apply_synth(cmd, a, &c->c.synth);
 }
 
-static struct {
-    src_kind kind;
-    int open;
-    vvs_capture cap;
-    /* ports */
-    vvs_fake fake;
-    vvs_v4l2 v4l2;
-#ifdef VVS_WITH_LIBCAMERA
-    vvs_libcamera lc;
-#endif
-    uint8_t *mem;
-    motion_scene scene;
-    vvs_real *work;
-    /* images */
-    glob_t g;
-    int have_glob;
-    char *const *paths;
-    int32_t npaths, next;
-    image_grey img;
-    int32_t width, height;
-} S;
-
-static int finish_port_open(const char *cmd, const char *what, const char *name, vvs_err e,
-                            const vvs_capture_format *got, char *desc, size_t cap)
+int src_open(const char *cmd, const src_config *c, vvs_source *s)
 {
-    if (e != VVS_OK) {
-        const char *hint = "";
-        if (e == VVS_ERR_NOT_FOUND)
-            hint = S.kind == SRC_LIBCAMERA ? " (no camera: is one connected and supported?)"
-                                           : " (no such device)";
-        else if (e == VVS_ERR_BUSY)
-            hint = " (in use by another program)";
-        else if (e == VVS_ERR_UNSUPPORTED)
-            hint = " (no pixel format the port can read, or not a capture device)";
-        cli_error(cmd, "cannot open %s %s: %s%s", what, name ? name : "(default)", vvs_strerror(e),
-                  hint);
-        vvs_capture_close(&S.cap);
-        return -1;
-    }
-    e = vvs_capture_start(&S.cap);
-    if (e != VVS_OK) {
-        cli_error(cmd, "cannot start %s %s: %s", what, name ? name : "(default)", vvs_strerror(e));
-        vvs_capture_close(&S.cap);
-        return -1;
-    }
-    S.width = got->width;
-    S.height = got->height;
-    if (desc && cap) {
-        if (got->rate_num && got->rate_den)
-            snprintf(desc, cap, "%s %s: %dx%d %s %lu/%lu fps", what, name ? name : "(default)",
-                     (int)got->width, (int)got->height, vvs_pixfmt_name(got->pixfmt),
-                     (unsigned long)got->rate_num, (unsigned long)got->rate_den);
-        else
-            snprintf(desc, cap, "%s %s: %dx%d %s", what, name ? name : "(default)",
-                     (int)got->width, (int)got->height, vvs_pixfmt_name(got->pixfmt));
-    }
-    S.open = 1;
-    return 0;
-}
-
-#ifdef VVS_WITH_LIBCAMERA
-/* The libcamera port lives in a module next to the tool (see mk/tool.mk):
- * libcamera's own libraries load only when a libcamera camera is asked
- * for.  Its ops table is a data symbol, so no function pointer goes
- * through dlsym's void *. */
-static const vvs_capture_ops *load_libcamera(const char *cmd)
-{
-    static void *module;
-    static char path[4096];
-    const char *env = getenv("VVS_LIBCAMERA_MODULE");
-    const vvs_capture_ops *ops;
-    if (env && env[0]) {
-        snprintf(path, sizeof path, "%s", env);
-    } else {
-        ssize_t n = readlink("/proc/self/exe", path, sizeof path - sizeof LIBCAMERA_MODULE - 1);
-        char *slash;
-        if (n <= 0)
-            n = 0;
-        path[n] = '\0';
-        slash = strrchr(path, '/');
-        memcpy(slash ? slash + 1 : path, LIBCAMERA_MODULE, sizeof LIBCAMERA_MODULE);
-    }
-    if (!module)
-        module = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!module) {
-        cli_error(cmd, "cannot load the libcamera port: %s (set VVS_LIBCAMERA_MODULE to the "
-                       "module's path)",
-                  dlerror());
-        return NULL;
-    }
-    ops = (const vvs_capture_ops *)dlsym(module, "vvs_libcamera_ops");
-    if (!ops)
-        cli_error(cmd, "%s: no vvs_libcamera_ops in it", path);
-    return ops;
-}
-#endif
-
-int src_open(const char *cmd, const src_config *c, char *desc, size_t cap)
-{
-    vvs_capture_format want, got;
+    static const char *const scheme[] = {"synthetic:", "v4l2:", "libcamera:", "files:"};
+    char uri[4096];
+    diag d;
     vvs_err e;
-    memset(&S, 0, sizeof S);
-    S.kind = c->kind;
-    memset(&want, 0, sizeof want);
-    memset(&got, 0, sizeof got);
-    want.width = c->width;
-    want.height = c->height;
-    if (c->fps) {
-        want.rate_num = c->fps;
-        want.rate_den = 1;
-    }
-    switch (c->kind) {
-    case SRC_SYNTHETIC: {
-        int32_t w = c->cam.width, h = c->cam.height;
-        size_t len = VVS_FAKE_MEM_LEN(w, h, 1, 0, 2);
-        S.mem = malloc(len);
-        S.scene.work_len = VVS_RENDER_WORK_LEN(w);
-        S.work = malloc(S.scene.work_len * sizeof *S.work);
-        if (!S.mem || !S.work) {
-            cli_error(cmd, "out of memory");
-            free(S.mem);
-            free(S.work);
-            return -1;
-        }
-        S.scene.target = c->target;
-        S.scene.cam = c->cam;
-        S.scene.motion = c->motion;
-        S.scene.render = c->render;
-        S.scene.work = S.work;
-        S.fake.config.mem = S.mem;
-        S.fake.config.mem_len = len;
-        S.fake.config.width = w;
-        S.fake.config.height = h;
-        S.fake.config.render = motion_render;
-        S.fake.config.render_user = &S.scene;
-        S.cap = vvs_fake_capture(&S.fake);
-        want.width = w;
-        want.height = h;
-        want.buffers = 2;
-        if (!want.rate_num) {
-            want.rate_num = c->motion.fps > 0.0 ? (uint32_t)(c->motion.fps + 0.5) : 30u;
-            want.rate_den = 1;
-        }
-        e = vvs_capture_open(&S.cap, "synthetic", &want, &got);
-        return finish_port_open(cmd, "synthetic", "moving target", e, &got, desc, cap);
-    }
-    case SRC_V4L2: {
-        const char *dev = c->name ? c->name : "/dev/video0";
-#ifdef VVS_WITH_TURBOJPEG
-        size_t px = c->width > 0 && c->height > 0 ? (size_t)c->width * (size_t)c->height
-                                                  : (size_t)MJPEG_MAX_PIXELS;
-        S.mem = malloc(px);
-        if (S.mem) {
-            S.v4l2.config.decode_buf = S.mem;
-            S.v4l2.config.decode_len = px;
-        }
-#endif
-        S.cap = vvs_v4l2_capture(&S.v4l2);
-        e = vvs_capture_open(&S.cap, dev, &want, &got);
-        return finish_port_open(cmd, "v4l2", dev, e, &got, desc, cap);
-    }
-    case SRC_LIBCAMERA:
-#ifdef VVS_WITH_LIBCAMERA
-        S.cap.ops = load_libcamera(cmd);
-        S.cap.ctx = &S.lc;
-        if (!S.cap.ops)
-            return -1;
-        e = vvs_capture_open(&S.cap, c->name, &want, &got);
-        return finish_port_open(cmd, "libcamera", c->name, e, &got, desc, cap);
-#else
-        cli_error(cmd, "this build has no libcamera port (install libcamera-dev and rebuild)");
-        return -1;
-#endif
-    case SRC_IMAGES:
-        if (c->name) {
-            int g = glob(c->name, 0, NULL, &S.g);
-            if (g == GLOB_NOMATCH) {
-                cli_error(cmd, "--images: no file matches '%s'", c->name);
-                return -1;
-            }
-            if (g != 0) {
-                cli_error(cmd, "--images: cannot expand '%s'", c->name);
-                return -1;
-            }
-            S.have_glob = 1;
-            S.paths = S.g.gl_pathv;
-            S.npaths = (int32_t)S.g.gl_pathc;
-        } else {
-            S.paths = c->paths;
-            S.npaths = c->npaths;
-        }
-        if (S.npaths < 1) {
-            cli_error(cmd, "no images given");
-            return -1;
-        }
-        if (desc && cap)
-            snprintf(desc, cap, "images: %d file%s%s%s", (int)S.npaths, S.npaths == 1 ? "" : "s",
-                     c->name ? " matching " : "", c->name ? c->name : "");
-        S.open = 1;
+    snprintf(uri, sizeof uri, "%s%s", scheme[c->kind], c->name ? c->name : "");
+    e = vvs_source_open(s, uri, &c->c, &d);
+    if (e == VVS_OK)
         return 0;
-    }
-    cli_error(cmd, "unknown frame source");
+    cli_error(cmd, "%s%s", c->kind == VVS_SOURCE_FILES ? "--images: " : "", d.msg);
     return -1;
-}
-
-static glob_t g_list;
-static int g_list_used;
-
-int src_glob(const char *cmd, const char *pattern, char ***paths, int *n)
-{
-    char **np;
-    size_t k;
-    int g;
-    if (g_list_used) {
-        cli_error(cmd, "--images may be given once");
-        return -1;
-    }
-    g = glob(pattern, 0, NULL, &g_list);
-    if (g == GLOB_NOMATCH) {
-        cli_error(cmd, "--images: no file matches '%s'", pattern);
-        return -1;
-    }
-    if (g != 0) {
-        cli_error(cmd, "--images: cannot expand '%s'", pattern);
-        return -1;
-    }
-    g_list_used = 1;
-    np = realloc(*paths, ((size_t)*n + g_list.gl_pathc + 1) * sizeof *np);
-    if (!np) {
-        cli_error(cmd, "out of memory");
-        return -1;
-    }
-    for (k = 0; k < g_list.gl_pathc; k++)
-        np[(size_t)*n + k] = g_list.gl_pathv[k];
-    *n += (int)g_list.gl_pathc;
-    *paths = np;
-    return 0;
-}
-
-void src_glob_free(void)
-{
-    if (g_list_used)
-        globfree(&g_list);
-    g_list_used = 0;
-}
-
-void src_size(int32_t *w, int32_t *h)
-{
-    *w = S.width;
-    *h = S.height;
-}
-
-vvs_err src_next(src_frame *f, int32_t timeout_ms, diag *d)
-{
-    double t0 = cli_now_ms();
-    vvs_err e;
-    memset(f, 0, sizeof *f);
-    diag_clear(d);
-    if (!S.open)
-        return VVS_ERR_INVALID;
-    if (S.kind == SRC_IMAGES) {
-        if (S.next >= S.npaths)
-            return VVS_ERR_NOT_FOUND;
-        f->path = S.paths[S.next];
-        image_free(&S.img);
-        e = image_read(f->path, &S.img, d);
-        if (e != VVS_OK)
-            return e;
-        if (S.next == 0) {
-            S.width = S.img.width;
-            S.height = S.img.height;
-        } else if (S.img.width != S.width || S.img.height != S.height) {
-            diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)S.img.width,
-                     (int)S.img.height, (int)S.width, (int)S.height);
-            return VVS_ERR_UNSUPPORTED;
-        }
-        f->image = image_view(&S.img);
-        f->sequence = (uint32_t)S.next;
-        f->timestamp_ns = (uint64_t)S.next * 1000000000u / 30u;
-        S.next++;
-    } else {
-        e = vvs_capture_acquire(&S.cap, timeout_ms, &f->vf);
-        if (e != VVS_OK)
-            return e;
-        f->held = 1;
-        f->image = f->vf.image;
-        f->sequence = f->vf.sequence;
-        f->timestamp_ns = f->vf.timestamp_ns;
-        f->dropped = f->vf.dropped;
-        if (S.kind == SRC_SYNTHETIC) {
-            f->has_truth = 1;
-            motion_pose(&S.scene.motion, &S.scene.target, &S.scene.cam, f->sequence, &f->truth);
-        }
-    }
-    f->t_ms = cli_now_ms();
-    f->acquire_ms = f->t_ms - t0;
-    return VVS_OK;
-}
-
-void src_release(src_frame *f)
-{
-    if (f && f->held) {
-        vvs_capture_release(&S.cap, &f->vf);
-        f->held = 0;
-    }
-}
-
-void src_close(void)
-{
-    if (S.open && S.kind != SRC_IMAGES) {
-        vvs_capture_stop(&S.cap);
-        vvs_capture_close(&S.cap);
-    }
-    if (S.have_glob)
-        globfree(&S.g);
-    image_free(&S.img);
-    free(S.mem);
-    free(S.work);
-    S.mem = NULL;
-    S.work = NULL;
-    S.have_glob = 0;
-    S.open = 0;
 }

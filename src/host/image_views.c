@@ -1,0 +1,158 @@
+/* image_views.c - a target detected in image files
+ * (vvs/host/image_views.h). */
+#include "vvs/host/image_views.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "image_io.h"
+#include "vvs/host/source.h"
+
+/* The view name of a path: its base name with anything that is not a
+ * printable non-space character replaced, made unique in s. */
+static void view_name(const pts_set *s, const char *path, char *name)
+{
+    const char *base = strrchr(path, '/');
+    const char *src;
+    size_t k, n;
+    int pass, u;
+    base = base && base[1] ? base + 1 : path;
+    for (pass = 0; pass < 2; pass++) {
+        src = pass == 0 ? base : path;
+        n = strlen(src);
+        if (n > PTS_NAME_MAX - 1)
+            src += n - (PTS_NAME_MAX - 1); /* keep the end: it tells files apart */
+        for (k = 0; src[k] && k < PTS_NAME_MAX - 1; k++)
+            name[k] = (src[k] > ' ' && src[k] < 127) ? src[k] : '_';
+        name[k] = '\0';
+        if (k == 0)
+            memcpy(name, "image", 6);
+        if (!pts_find(s, name))
+            return;
+    }
+    for (u = 2;; u++) {
+        char tail[16];
+        size_t tl = (size_t)snprintf(tail, sizeof tail, "~%d", u), keep = strlen(name);
+        if (keep + tl > PTS_NAME_MAX - 1)
+            keep = PTS_NAME_MAX - 1 - tl;
+        memcpy(name + keep, tail, tl + 1);
+        if (!pts_find(s, name))
+            return;
+    }
+}
+
+/* The result's detail line after detection. */
+static void describe(const vvs_target *t, vvs_image_view_result *r)
+{
+    int board = t->type == VVS_TARGET_CHESSBOARD;
+    if (r->status == VVS_OK) {
+        if (r->info.symmetric)
+            snprintf(r->detail, sizeof r->detail, "%s",
+                     board ? "symmetric board: origin chosen by image position (use rows + "
+                             "cols odd)"
+                           : "symmetric grid: origin chosen by image position");
+    } else if (r->status == VVS_ERR_NOT_FOUND) {
+        snprintf(r->detail, sizeof r->detail,
+                 "no complete %dx%d %s: largest consistent group %d of %d points, %d %s",
+                 (int)t->cols, (int)t->rows, board ? "board" : "grid", (int)r->info.largest,
+                 (int)(t->rows * t->cols), (int)r->info.candidates,
+                 board ? "corner candidates" : "blobs");
+    } else {
+        snprintf(r->detail, sizeof r->detail, "detector: %s", vvs_strerror(r->status));
+    }
+}
+
+typedef struct workspace {
+    vvs_real *work;
+    size_t len;
+    int32_t width;
+    vvs_point *pts;
+} workspace;
+
+/* Image i: read, check its size, detect, add its view. */
+static vvs_err one_image(const vvs_target *t, char *const *paths, int32_t i, pts_set *out,
+                         workspace *w, vvs_image_view_result *r, diag *d)
+{
+    int32_t npts = t->rows * t->cols;
+    const char *path = paths[i];
+    image_grey img;
+    vvs_image view;
+    double t0;
+    vvs_err e = image_read(path, &img, d);
+    if (e != VVS_OK)
+        return e;
+    if (i == 0) {
+        out->width = img.width;
+        out->height = img.height;
+    } else if (img.width != out->width || img.height != out->height) {
+        diag_set(d, 0, "%dx%d pixels, but %s is %dx%d: all images must have one size",
+                 (int)img.width, (int)img.height, paths[0], (int)out->width, (int)out->height);
+        image_free(&img);
+        return VVS_ERR_UNSUPPORTED;
+    }
+    if (img.width > w->width) {
+        size_t len = TRACK_WORK_LEN(img.width, t->rows, t->cols);
+        vvs_real *nw = realloc(w->work, len * sizeof *nw);
+        if (!nw) {
+            image_free(&img);
+            diag_set(d, 0, "out of memory");
+            return VVS_ERR_CAPACITY;
+        }
+        w->work = nw;
+        w->len = len;
+        w->width = img.width;
+    }
+    view = image_view(&img);
+    view_name(out, path, r->name);
+    t0 = vvs_source_now_ms();
+    r->status = track_detect(&view, (size_t)img.width * (size_t)img.height, t, NULL, w->work,
+                             w->len, w->pts, npts, &r->info);
+    r->ms = vvs_source_now_ms() - t0;
+    image_free(&img);
+    describe(t, r);
+    if (r->status != VVS_OK)
+        return VVS_OK;
+    e = pts_add_view(out, r->name, NULL, w->pts, npts, d);
+    if (e != VVS_OK)
+        return e;
+    r->view = out->nviews - 1;
+    r->n = npts;
+    return VVS_OK;
+}
+
+vvs_err vvs_image_views_detect(const vvs_target *t, char *const *paths, int32_t n, pts_set *out,
+                               vvs_image_view_result *res, int32_t *failed, diag *d)
+{
+    workspace w = {NULL, 0, 0, NULL};
+    vvs_err e = VVS_OK;
+    int32_t i;
+    diag_clear(d);
+    if (failed)
+        *failed = -1;
+    if (!t || !paths || !out || !res || t->rows < 1 || t->cols < 1 || n < 1) {
+        diag_set(d, 0, "no images given");
+        return VVS_ERR_INVALID;
+    }
+    if (n > VVS_MAX_VIEWS) {
+        diag_set(d, 0, "%d images: more than this build's VVS_MAX_VIEWS (%d)", (int)n,
+                 VVS_MAX_VIEWS);
+        return VVS_ERR_CAPACITY;
+    }
+    w.pts = malloc((size_t)(t->rows * t->cols) * sizeof *w.pts);
+    if (!w.pts) {
+        diag_set(d, 0, "out of memory");
+        return VVS_ERR_CAPACITY;
+    }
+    for (i = 0; i < n && e == VVS_OK; i++) {
+        memset(&res[i], 0, sizeof res[i]);
+        res[i].path = paths[i];
+        res[i].view = -1;
+        e = one_image(t, paths, i, out, &w, &res[i], d);
+        if (e != VVS_OK && failed)
+            *failed = i;
+    }
+    free(w.pts);
+    free(w.work);
+    return e;
+}

@@ -1,0 +1,410 @@
+/* source.c - frame sources opened by name (vvs/host/source.h). */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime, readlink, dlopen */
+#include "vvs/host/source.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "numparse.h"
+#ifdef VVS_WITH_LIBCAMERA
+#include <dlfcn.h>
+#include <unistd.h>
+#define LIBCAMERA_MODULE "vvs-libcamera.so"
+#endif
+
+#define MJPEG_MAX_PIXELS (4096u * 2160u)
+
+double vvs_source_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+vvs_err vvs_source_parse_uri(const char *uri, vvs_source_kind *kind, const char **arg)
+{
+    static const struct {
+        const char *scheme;
+        vvs_source_kind kind;
+    } schemes[] = {
+        {"v4l2:", VVS_SOURCE_V4L2},
+        {"libcamera:", VVS_SOURCE_LIBCAMERA},
+        {"files:", VVS_SOURCE_FILES},
+        {"synthetic:", VVS_SOURCE_SYNTHETIC},
+    };
+    size_t k;
+    if (!uri || !kind || !arg)
+        return VVS_ERR_INVALID;
+    for (k = 0; k < sizeof schemes / sizeof schemes[0]; k++) {
+        size_t n = strlen(schemes[k].scheme);
+        if (strncmp(uri, schemes[k].scheme, n) == 0) {
+            *kind = schemes[k].kind;
+            *arg = uri + n;
+            return VVS_OK;
+        }
+    }
+    return VVS_ERR_INVALID;
+}
+
+/* One KEY=VALUE of a synthetic: URI into sy. */
+static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, diag *d)
+{
+    const char *eq = memchr(p, '=', len);
+    size_t kl = eq ? (size_t)(eq - p) : len, vl = eq ? len - kl - 1 : 0;
+    const char *v = eq ? eq + 1 : p;
+    double x = 0.0;
+    long n = 0;
+    int ok = eq != NULL;
+#define KEY(s) (kl == sizeof(s) - 1 && memcmp(p, s, kl) == 0)
+    if (ok && (KEY("seed") || KEY("supersample"))) {
+        ok = num_parse_int(v, vl, KEY("seed") ? 0 : 1, KEY("seed") ? 2147483647L : 16, &n) ==
+             NUM_OK;
+        if (ok && KEY("seed"))
+            sy->render.seed = (uint64_t)n;
+        else if (ok)
+            sy->render.supersample = (int32_t)n;
+    } else if (ok && (KEY("noise") || KEY("blur") || KEY("speed") || KEY("distance") ||
+                      KEY("tilt"))) {
+        ok = num_parse_double(v, vl, &x) == NUM_OK && x >= 0.0 &&
+             (!KEY("blur") || x * 3.0 <= (double)VVS_RENDER_MAX_BLUR_RADIUS);
+        if (ok && KEY("noise"))
+            sy->render.noise_sigma = (vvs_real)x;
+        else if (ok && KEY("blur"))
+            sy->render.blur_sigma = (vvs_real)x;
+        else if (ok && KEY("speed"))
+            sy->motion.speed = x;
+        else if (ok && KEY("distance"))
+            sy->motion.distance = x;
+        else if (ok)
+            sy->motion.max_tilt_deg = x;
+    } else {
+        ok = 0;
+    }
+#undef KEY
+    if (!ok) {
+        diag_set(d, 0, "synthetic: bad parameter '%.*s' (noise, blur, seed, speed, supersample, "
+                       "distance, tilt = a number)", (int)len, p);
+        return VVS_ERR_INVALID;
+    }
+    return VVS_OK;
+}
+
+static vvs_err synth_params(const char *arg, vvs_source_synth *sy, diag *d)
+{
+    while (*arg) {
+        const char *c = strchr(arg, ',');
+        size_t len = c ? (size_t)(c - arg) : strlen(arg);
+        vvs_err e = synth_param(arg, len, sy, d);
+        if (e != VVS_OK)
+            return e;
+        arg += len + (c != NULL);
+    }
+    return VVS_OK;
+}
+
+static const char *hint_of(vvs_source_kind kind, vvs_err e)
+{
+    if (e == VVS_ERR_NOT_FOUND)
+        return kind == VVS_SOURCE_LIBCAMERA ? " (no camera: is one connected and supported?)"
+                                            : " (no such device)";
+    if (e == VVS_ERR_BUSY)
+        return " (in use by another program)";
+    if (e == VVS_ERR_UNSUPPORTED)
+        return " (no pixel format the port can read, or not a capture device)";
+    return "";
+}
+
+/* After the port's open: start it, note the size and the description. */
+static vvs_err finish_open(vvs_source *s, const char *what, const char *name, vvs_err e,
+                           const vvs_capture_format *got, diag *d)
+{
+    const char *nm = name ? name : "(default)";
+    if (e != VVS_OK) {
+        diag_set(d, 0, "cannot open %s %s: %s%s", what, nm, vvs_strerror(e), hint_of(s->kind, e));
+        vvs_capture_close(&s->cap);
+        return e;
+    }
+    e = vvs_capture_start(&s->cap);
+    if (e != VVS_OK) {
+        diag_set(d, 0, "cannot start %s %s: %s", what, nm, vvs_strerror(e));
+        vvs_capture_close(&s->cap);
+        return e;
+    }
+    s->width = got->width;
+    s->height = got->height;
+    if (got->rate_num && got->rate_den)
+        snprintf(s->desc, sizeof s->desc, "%s %s: %dx%d %s %lu/%lu fps", what, nm,
+                 (int)got->width, (int)got->height, vvs_pixfmt_name(got->pixfmt),
+                 (unsigned long)got->rate_num, (unsigned long)got->rate_den);
+    else
+        snprintf(s->desc, sizeof s->desc, "%s %s: %dx%d %s", what, nm, (int)got->width,
+                 (int)got->height, vvs_pixfmt_name(got->pixfmt));
+    s->open = 1;
+    return VVS_OK;
+}
+
+static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_config *c,
+                              vvs_capture_format *want, diag *d)
+{
+    vvs_capture_format got;
+    vvs_source_synth sy = c->synth;
+    int32_t w = sy.cam.width, h = sy.cam.height;
+    size_t len;
+    vvs_err e = synth_params(arg, &sy, d);
+    if (e != VVS_OK)
+        return e;
+    if (w < 1 || h < 1) {
+        diag_set(d, 0, "synthetic: the camera has no image size");
+        return VVS_ERR_INVALID;
+    }
+    len = VVS_FAKE_MEM_LEN(w, h, 1, 0, 2);
+    s->mem = malloc(len);
+    s->scene.work_len = VVS_RENDER_WORK_LEN(w);
+    s->work = malloc(s->scene.work_len * sizeof *s->work);
+    if (!s->mem || !s->work) {
+        diag_set(d, 0, "out of memory");
+        return VVS_ERR_CAPACITY;
+    }
+    s->scene.target = sy.target;
+    s->scene.cam = sy.cam;
+    s->scene.motion = sy.motion;
+    s->scene.render = sy.render;
+    s->scene.work = s->work;
+    s->fake.config.mem = s->mem;
+    s->fake.config.mem_len = len;
+    s->fake.config.width = w;
+    s->fake.config.height = h;
+    s->fake.config.render = motion_render;
+    s->fake.config.render_user = &s->scene;
+    s->cap = vvs_fake_capture(&s->fake);
+    want->width = w;
+    want->height = h;
+    want->buffers = 2;
+    if (!want->rate_num) {
+        want->rate_num = sy.motion.fps > 0.0 ? (uint32_t)(sy.motion.fps + 0.5) : 30u;
+        want->rate_den = 1;
+    }
+    memset(&got, 0, sizeof got);
+    e = vvs_capture_open(&s->cap, "synthetic", want, &got);
+    return finish_open(s, "synthetic", "moving target", e, &got, d);
+}
+
+static vvs_err open_v4l2(vvs_source *s, const char *arg, const vvs_source_config *c,
+                         const vvs_capture_format *want, diag *d)
+{
+    vvs_capture_format got;
+    const char *dev = arg[0] ? arg : "/dev/video0";
+    vvs_err e;
+#ifdef VVS_WITH_TURBOJPEG
+    size_t px = c->width > 0 && c->height > 0 ? (size_t)c->width * (size_t)c->height
+                                              : (size_t)MJPEG_MAX_PIXELS;
+    s->mem = malloc(px);
+    if (s->mem) {
+        s->v4l2.config.decode_buf = s->mem;
+        s->v4l2.config.decode_len = px;
+    }
+#else
+    (void)c;
+#endif
+    memset(&got, 0, sizeof got);
+    s->cap = vvs_v4l2_capture(&s->v4l2);
+    e = vvs_capture_open(&s->cap, dev, want, &got);
+    return finish_open(s, "v4l2", dev, e, &got, d);
+}
+
+#ifdef VVS_WITH_LIBCAMERA
+/* The libcamera port lives in a module next to the program (see
+ * mk/tool.mk): libcamera's own libraries load only when a libcamera
+ * camera is asked for.  Its ops table is a data symbol, so no function
+ * pointer goes through dlsym's void *.  The module stays loaded. */
+static const vvs_capture_ops *load_libcamera(diag *d)
+{
+    static void *module;
+    char path[4096];
+    const char *env = getenv("VVS_LIBCAMERA_MODULE");
+    const vvs_capture_ops *ops;
+    if (env && env[0]) {
+        snprintf(path, sizeof path, "%s", env);
+    } else {
+        ssize_t n = readlink("/proc/self/exe", path, sizeof path - sizeof LIBCAMERA_MODULE - 1);
+        char *slash;
+        if (n <= 0)
+            n = 0;
+        path[n] = '\0';
+        slash = strrchr(path, '/');
+        memcpy(slash ? slash + 1 : path, LIBCAMERA_MODULE, sizeof LIBCAMERA_MODULE);
+    }
+    if (!module)
+        module = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!module) {
+        diag_set(d, 0, "cannot load the libcamera port: %s (set VVS_LIBCAMERA_MODULE to the "
+                       "module's path)", dlerror());
+        return NULL;
+    }
+    ops = (const vvs_capture_ops *)dlsym(module, "vvs_libcamera_ops");
+    if (!ops)
+        diag_set(d, 0, "%s: no vvs_libcamera_ops in it", path);
+    return ops;
+}
+#endif
+
+static vvs_err open_libcamera(vvs_source *s, const char *arg, const vvs_capture_format *want,
+                              diag *d)
+{
+#ifdef VVS_WITH_LIBCAMERA
+    vvs_capture_format got;
+    const char *id = arg[0] ? arg : NULL;
+    vvs_err e;
+    memset(&got, 0, sizeof got);
+    s->cap.ops = load_libcamera(d);
+    s->cap.ctx = &s->lc;
+    if (!s->cap.ops)
+        return VVS_ERR_UNSUPPORTED;
+    e = vvs_capture_open(&s->cap, id, want, &got);
+    return finish_open(s, "libcamera", id, e, &got, d);
+#else
+    (void)s;
+    (void)arg;
+    (void)want;
+    diag_set(d, 0, "this build has no libcamera port (install libcamera-dev and rebuild)");
+    return VVS_ERR_UNSUPPORTED;
+#endif
+}
+
+static vvs_err open_files(vvs_source *s, const char *glob_s, diag *d)
+{
+    vvs_err e = vvs_file_list_glob(&s->files, glob_s, d);
+    if (e != VVS_OK)
+        return e;
+    snprintf(s->desc, sizeof s->desc, "images: %d file%s matching %s", (int)s->files.n,
+             s->files.n == 1 ? "" : "s", glob_s);
+    s->open = 1;
+    return VVS_OK;
+}
+
+vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config *c, diag *d)
+{
+    static const vvs_source_config defaults;
+    vvs_capture_format want;
+    const char *arg;
+    vvs_source_kind kind;
+    vvs_err e;
+    diag_clear(d);
+    if (!s)
+        return VVS_ERR_INVALID;
+    memset(s, 0, sizeof *s);
+    if (vvs_source_parse_uri(uri, &kind, &arg) != VVS_OK) {
+        diag_set(d, 0, "unknown frame source '%s' (v4l2:DEV, libcamera:[ID], files:GLOB, "
+                       "synthetic:)", uri ? uri : "(null)");
+        return VVS_ERR_INVALID;
+    }
+    if (!c)
+        c = &defaults;
+    s->kind = kind;
+    memset(&want, 0, sizeof want);
+    want.width = c->width;
+    want.height = c->height;
+    if (c->fps) {
+        want.rate_num = c->fps;
+        want.rate_den = 1;
+    }
+    switch (kind) {
+    case VVS_SOURCE_SYNTHETIC: e = open_synthetic(s, arg, c, &want, d); break;
+    case VVS_SOURCE_V4L2: e = open_v4l2(s, arg, c, &want, d); break;
+    case VVS_SOURCE_LIBCAMERA: e = open_libcamera(s, arg, &want, d); break;
+    default: e = open_files(s, arg, d); break;
+    }
+    if (e != VVS_OK)
+        vvs_source_close(s);
+    return e;
+}
+
+static vvs_err next_file(vvs_source *s, vvs_source_frame *f, diag *d)
+{
+    vvs_err e;
+    if (s->next >= s->files.n)
+        return VVS_ERR_NOT_FOUND;
+    f->path = s->files.paths[s->next];
+    image_free(&s->img);
+    e = image_read(f->path, &s->img, d);
+    if (e != VVS_OK)
+        return e;
+    if (s->next == 0) {
+        s->width = s->img.width;
+        s->height = s->img.height;
+    } else if (s->img.width != s->width || s->img.height != s->height) {
+        diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)s->img.width,
+                 (int)s->img.height, (int)s->width, (int)s->height);
+        return VVS_ERR_UNSUPPORTED;
+    }
+    f->image = image_view(&s->img);
+    f->sequence = (uint32_t)s->next;
+    f->timestamp_ns = (uint64_t)s->next * 1000000000u / 30u;
+    s->next++;
+    return VVS_OK;
+}
+
+vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, diag *d)
+{
+    double t0 = vvs_source_now_ms();
+    vvs_err e;
+    if (!f)
+        return VVS_ERR_INVALID;
+    memset(f, 0, sizeof *f);
+    diag_clear(d);
+    if (!s || !s->open)
+        return VVS_ERR_INVALID;
+    if (s->kind == VVS_SOURCE_FILES) {
+        e = next_file(s, f, d);
+        if (e != VVS_OK)
+            return e;
+    } else {
+        e = vvs_capture_acquire(&s->cap, timeout_ms, &f->vf);
+        if (e != VVS_OK)
+            return e;
+        f->held = 1;
+        f->image = f->vf.image;
+        f->sequence = f->vf.sequence;
+        f->timestamp_ns = f->vf.timestamp_ns;
+        f->dropped = f->vf.dropped;
+        if (s->kind == VVS_SOURCE_SYNTHETIC) {
+            f->has_truth = 1;
+            motion_pose(&s->scene.motion, &s->scene.target, &s->scene.cam, f->sequence,
+                        &f->truth);
+        }
+    }
+    f->t_ms = vvs_source_now_ms();
+    f->acquire_ms = f->t_ms - t0;
+    return VVS_OK;
+}
+
+vvs_err vvs_source_release(vvs_source *s, vvs_source_frame *f)
+{
+    if (!s || !f)
+        return VVS_ERR_INVALID;
+    if (f->held) {
+        f->held = 0;
+        return vvs_capture_release(&s->cap, &f->vf);
+    }
+    return VVS_OK;
+}
+
+vvs_err vvs_source_close(vvs_source *s)
+{
+    if (!s)
+        return VVS_ERR_INVALID;
+    if (s->open && s->kind != VVS_SOURCE_FILES) {
+        vvs_capture_stop(&s->cap);
+        vvs_capture_close(&s->cap);
+    }
+    vvs_file_list_free(&s->files);
+    image_free(&s->img);
+    free(s->mem);
+    free(s->work);
+    s->mem = NULL;
+    s->work = NULL;
+    s->open = 0;
+    return VVS_OK;
+}
