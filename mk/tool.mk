@@ -77,3 +77,6 @@ $(BUILDDIR)/fuzz/replay_image: LDLIBS += $(IMAGE_IO_LDLIBS)
 # The frame-source API (src/host/source.c) holds the ports' decode buffer
 # and the libcamera module loader.
 $(BUILDDIR)/host/source.o: CPPFLAGS += $(PORTS_DEFS) $(if $(filter 1,$(VVS_WITH_LIBCAMERA)),-DVVS_WITH_LIBCAMERA)
+# Its test links the ports, the image decoders and the module loader.
+$(BUILDDIR)/tests/test_source: $(PORTSLIB)
+$(BUILDDIR)/tests/test_source: TEST_LIBS := $(PORTSLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS)) $(if $(filter 1,$(VVS_WITH_LIBCAMERA)),-ldl) -lcmocka -lm

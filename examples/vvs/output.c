@@ -126,10 +126,142 @@ static void stats_keys(json_writer *w, const vvs_err_stats *s)
     json_num(w, (double)s->std_px);
 }
 
+/* {"name": value, ...} over parameters [from, to) of a camera. */
+static void param_obj(json_writer *w, vvs_model model, const vvs_real *p, int32_t from, int32_t to)
+{
+    int32_t i;
+    json_obj_begin(w);
+    for (i = from; i < to; i++) {
+        json_key(w, vvs_param_name(model, i));
+        json_num(w, (double)p[i]);
+    }
+    json_obj_end(w);
+}
+
+/* model ... fixed: the camera and what was estimated. */
+static void json_camera(json_writer *w, const cli_result *r)
+{
+    int32_t i, np = vvs_model_nparams(r->cam.model);
+    json_key(w, "model");
+    json_str(w, vvs_model_name(r->cam.model));
+    json_key(w, "image_size");
+    if (r->cam.width > 0) {
+        json_arr_begin_flat(w);
+        json_int(w, (long)r->cam.width);
+        json_int(w, (long)r->cam.height);
+        json_arr_end(w);
+    } else {
+        json_null(w);
+    }
+    json_key(w, "intrinsics");
+    param_obj(w, r->cam.model, r->cam.p, 0, 4);
+    json_key(w, "distortion");
+    param_obj(w, r->cam.model, r->cam.p, 4, np);
+    json_key(w, "stddev");
+    param_obj(w, r->cam.model, r->stddev_p, 0, r->estimated ? np : 0);
+    json_key(w, "fixed");
+    json_arr_begin_flat(w);
+    for (i = 0; r->estimated && i < np; i++)
+        if (is_fixed(r, i))
+            json_str(w, vvs_param_name(r->cam.model, i));
+    json_arr_end(w);
+}
+
+/* camera_source ... truth: where the data came from. */
+static void json_inputs(json_writer *w, const cli_result *r)
+{
+    if (r->camera_source) {
+        json_key(w, "camera_source");
+        json_str(w, r->camera_source);
+    }
+    if (r->target) {
+        json_key(w, "target");
+        json_str(w, r->target);
+    }
+    if (r->source) {
+        json_key(w, "source");
+        json_str(w, r->source);
+        json_key(w, "frames_seen");
+        json_int(w, (long)r->frames_seen);
+    }
+    if (r->images) {
+        json_key(w, "images");
+        cli_json_images(w, r->images, r->nimages);
+    }
+    if (r->estimated) {
+        json_key(w, "n_outliers");
+        json_int(w, (long)r->n_outliers);
+        json_key(w, "n_dropped");
+        json_int(w, (long)r->n_dropped);
+    }
+    if (r->truth) {
+        json_key(w, "truth");
+        json_obj_begin(w);
+        json_key(w, "model");
+        json_str(w, vvs_model_name(r->truth->model));
+        json_key(w, "intrinsics");
+        param_obj(w, r->truth->model, r->truth->p, 0, 4);
+        json_key(w, "distortion");
+        param_obj(w, r->truth->model, r->truth->p, 4, vvs_model_nparams(r->truth->model));
+        json_obj_end(w);
+    }
+}
+
+/* One element of "views". */
+static void json_view(json_writer *w, const cli_result *r, const cli_view_result *v)
+{
+    json_obj_begin(w);
+    json_key(w, "name");
+    json_str(w, v->name);
+    if (v->method) {
+        json_key(w, "status");
+        json_str(w, cli_status_name(v->status));
+        json_key(w, "method");
+        json_str(w, v->method);
+        json_key(w, "iterations");
+        json_int(w, (long)v->iterations);
+        json_key(w, "termination");
+        json_str(w, cli_term_name(v->termination));
+        if (v->ambiguity >= VVS_R(0.0)) {
+            json_key(w, "ambiguity");
+            json_num(w, (double)v->ambiguity);
+        }
+    }
+    json_key(w, "n_points");
+    json_int(w, (long)v->err.n);
+    json_key(w, "pose");
+    if (v->has_pose)
+        num_arr(w, v->pose, 6);
+    else
+        json_null(w);
+    json_key(w, "rms_px");
+    json_num(w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
+    json_key(w, "max_px");
+    json_num(w, v->has_pose ? (double)v->err.max_px : (double)NAN);
+    json_key(w, "stddev_pose");
+    if (v->has_pose)
+        num_arr(w, v->stddev_pose, 6);
+    else
+        json_null(w);
+    if (r->estimated) {
+        json_key(w, "outlier");
+        json_bool(w, v->outlier);
+        json_key(w, "dropped");
+        json_bool(w, v->dropped);
+    }
+    if (v->has_truth) {
+        json_key(w, "truth_err_rot_deg");
+        json_num(w, (double)v->truth_rot_deg);
+        json_key(w, "truth_err_trans_mm");
+        json_num(w, (double)v->truth_trans_mm);
+    }
+    json_obj_end(w);
+}
+
 int cli_print_json(FILE *f, const cli_result *r)
 {
     json_writer w;
-    int32_t i, np = vvs_model_nparams(r->cam.model);
+    int32_t i;
 
     json_init(&w, f, 1);
     json_obj_begin(&w);
@@ -141,46 +273,7 @@ int cli_print_json(FILE *f, const cli_result *r)
         json_key(&w, "error");
         json_str(&w, r->error ? r->error : vvs_strerror(r->status));
     }
-    json_key(&w, "model");
-    json_str(&w, vvs_model_name(r->cam.model));
-    json_key(&w, "image_size");
-    if (r->cam.width > 0) {
-        json_arr_begin_flat(&w);
-        json_int(&w, (long)r->cam.width);
-        json_int(&w, (long)r->cam.height);
-        json_arr_end(&w);
-    } else {
-        json_null(&w);
-    }
-    json_key(&w, "intrinsics");
-    json_obj_begin(&w);
-    for (i = 0; i < 4; i++) {
-        json_key(&w, vvs_param_name(r->cam.model, i));
-        json_num(&w, (double)r->cam.p[i]);
-    }
-    json_obj_end(&w);
-    json_key(&w, "distortion");
-    json_obj_begin(&w);
-    for (i = 4; i < np; i++) {
-        json_key(&w, vvs_param_name(r->cam.model, i));
-        json_num(&w, (double)r->cam.p[i]);
-    }
-    json_obj_end(&w);
-    json_key(&w, "stddev");
-    json_obj_begin(&w);
-    if (r->estimated) {
-        for (i = 0; i < np; i++) {
-            json_key(&w, vvs_param_name(r->cam.model, i));
-            json_num(&w, (double)r->stddev_p[i]);
-        }
-    }
-    json_obj_end(&w);
-    json_key(&w, "fixed");
-    json_arr_begin_flat(&w);
-    for (i = 0; r->estimated && i < np; i++)
-        if (is_fixed(r, i))
-            json_str(&w, vvs_param_name(r->cam.model, i));
-    json_arr_end(&w);
+    json_camera(&w, r);
     json_key(&w, "n_points");
     json_int(&w, (long)r->n_points);
     stats_keys(&w, &r->err);
@@ -196,105 +289,13 @@ int cli_print_json(FILE *f, const cli_result *r)
     json_str(&w, cli_term_name(r->termination));
     json_key(&w, "cond");
     json_num(&w, (double)r->cond);
-    if (r->camera_source) {
-        json_key(&w, "camera_source");
-        json_str(&w, r->camera_source);
-    }
-    if (r->target) {
-        json_key(&w, "target");
-        json_str(&w, r->target);
-    }
-    if (r->source) {
-        json_key(&w, "source");
-        json_str(&w, r->source);
-        json_key(&w, "frames_seen");
-        json_int(&w, (long)r->frames_seen);
-    }
-    if (r->images) {
-        json_key(&w, "images");
-        cli_json_images(&w, r->images, r->nimages);
-    }
-    if (r->estimated) {
-        json_key(&w, "n_outliers");
-        json_int(&w, (long)r->n_outliers);
-        json_key(&w, "n_dropped");
-        json_int(&w, (long)r->n_dropped);
-    }
-    if (r->truth) {
-        int32_t tn = vvs_model_nparams(r->truth->model);
-        json_key(&w, "truth");
-        json_obj_begin(&w);
-        json_key(&w, "model");
-        json_str(&w, vvs_model_name(r->truth->model));
-        json_key(&w, "intrinsics");
-        json_obj_begin(&w);
-        for (i = 0; i < 4; i++) {
-            json_key(&w, vvs_param_name(r->truth->model, i));
-            json_num(&w, (double)r->truth->p[i]);
-        }
-        json_obj_end(&w);
-        json_key(&w, "distortion");
-        json_obj_begin(&w);
-        for (i = 4; i < tn; i++) {
-            json_key(&w, vvs_param_name(r->truth->model, i));
-            json_num(&w, (double)r->truth->p[i]);
-        }
-        json_obj_end(&w);
-        json_obj_end(&w);
-    }
+    json_inputs(&w, r);
     json_key(&w, "output");
     json_str(&w, r->output);
     json_key(&w, "views");
     json_arr_begin(&w);
-    for (i = 0; i < r->nviews; i++) {
-        const cli_view_result *v = &r->views[i];
-        json_obj_begin(&w);
-        json_key(&w, "name");
-        json_str(&w, v->name);
-        if (v->method) {
-            json_key(&w, "status");
-            json_str(&w, cli_status_name(v->status));
-            json_key(&w, "method");
-            json_str(&w, v->method);
-            json_key(&w, "iterations");
-            json_int(&w, (long)v->iterations);
-            json_key(&w, "termination");
-            json_str(&w, cli_term_name(v->termination));
-            if (v->ambiguity >= VVS_R(0.0)) {
-                json_key(&w, "ambiguity");
-                json_num(&w, (double)v->ambiguity);
-            }
-        }
-        json_key(&w, "n_points");
-        json_int(&w, (long)v->err.n);
-        json_key(&w, "pose");
-        if (v->has_pose)
-            num_arr(&w, v->pose, 6);
-        else
-            json_null(&w);
-        json_key(&w, "rms_px");
-        json_num(&w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
-        json_key(&w, "max_px");
-        json_num(&w, v->has_pose ? (double)v->err.max_px : (double)NAN);
-        json_key(&w, "stddev_pose");
-        if (v->has_pose)
-            num_arr(&w, v->stddev_pose, 6);
-        else
-            json_null(&w);
-        if (r->estimated) {
-            json_key(&w, "outlier");
-            json_bool(&w, v->outlier);
-            json_key(&w, "dropped");
-            json_bool(&w, v->dropped);
-        }
-        if (v->has_truth) {
-            json_key(&w, "truth_err_rot_deg");
-            json_num(&w, (double)v->truth_rot_deg);
-            json_key(&w, "truth_err_trans_mm");
-            json_num(&w, (double)v->truth_trans_mm);
-        }
-        json_obj_end(&w);
-    }
+    for (i = 0; i < r->nviews; i++)
+        json_view(&w, r, &r->views[i]);
     json_arr_end(&w);
     json_obj_end(&w);
     return json_end(&w) == VVS_OK ? 0 : -1;
