@@ -10,8 +10,11 @@ vvs_err vvs_views_mean_move(const vvs_point *a, const vvs_point *b, int32_t n, d
     int32_t k;
     if (!a || !b || !move_px || n < 1)
         return VVS_ERR_INVALID;
-    for (k = 0; k < n; k++)
-        s += hypot((double)a[k].img.x - (double)b[k].img.x, (double)a[k].img.y - (double)b[k].img.y);
+    for (k = 0; k < n; k++) {
+        double dx = (double)a[k].img.x - (double)b[k].img.x;
+        double dy = (double)a[k].img.y - (double)b[k].img.y;
+        s += sqrt(dx * dx + dy * dy); /* not hypot: the core links sqrt only (check_noheap.sh) */
+    }
     *move_px = s / (double)n;
     return VVS_OK;
 }
