@@ -1,7 +1,7 @@
 # tool.mk - what the vvs tool links beyond libhost + libvvs: image
 # formats and the capture ports (issues 4 and 5).
 #
-# Knobs: VVS_WITH_PNG=0|1 lets examples/common/image_io.c read and write
+# Knobs: VVS_WITH_PNG=0|1 lets src/host/imgfile.c read and write
 #        PNG; JPEG follows VVS_WITH_TURBOJPEG (both detected for the target
 #        by mk/features.mk).
 # The top Makefile's $(CLI) rule links

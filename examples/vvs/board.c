@@ -7,21 +7,21 @@
 
 
 /* One set per run, like cli_load_points's (the view table is large). */
-static pts_set g_detected;
+static vvs_pts_set g_detected;
 
 int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, int n,
-                      pts_set **out, vvs_image_view_result *res)
+                      vvs_pts_set **out, vvs_image_view_result *res)
 {
     int32_t failed;
     size_t cap = (size_t)(n > 0 ? n : 1) * (size_t)(t->rows * t->cols);
     vvs_point *storage = malloc(cap * sizeof *storage);
-    diag d;
+    vvs_diag d;
     vvs_err e;
     if (!storage) {
         cli_error(cmd, "out of memory");
         return -1;
     }
-    pts_init(&g_detected, storage, (int32_t)cap);
+    vvs_pts_init(&g_detected, storage, (int32_t)cap);
     e = vvs_image_views_detect(t, paths, n, &g_detected, res, &failed, &d);
     if (e == VVS_OK) {
         *out = &g_detected;
@@ -32,7 +32,7 @@ int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, 
     else
         cli_error(cmd, "%s", d.msg);
     free(storage);
-    pts_init(&g_detected, NULL, 0);
+    vvs_pts_init(&g_detected, NULL, 0);
     return -1;
 }
 
@@ -56,40 +56,40 @@ void cli_print_images(FILE *f, const vvs_image_view_result *r, int32_t n)
         cli_print_image(f, &r[i]);
 }
 
-void cli_json_images(json_writer *w, const vvs_image_view_result *r, int32_t n)
+void cli_json_images(vvs_json_writer *w, const vvs_image_view_result *r, int32_t n)
 {
     int32_t i;
-    json_arr_begin(w);
+    vvs_json_arr_begin(w);
     for (i = 0; i < n; i++) {
-        json_obj_begin(w);
-        json_key(w, "path");
-        json_str(w, r[i].path);
-        json_key(w, "name");
-        json_str(w, r[i].name);
-        json_key(w, "found");
-        json_bool(w, r[i].status == VVS_OK);
-        json_key(w, "status");
-        json_str(w, cli_status_name(r[i].status));
-        json_key(w, "n_points");
-        json_int(w, (long)r[i].n);
-        json_key(w, "detail");
-        json_str(w, r[i].detail[0] ? r[i].detail : NULL);
-        json_key(w, "candidates");
-        json_int(w, (long)r[i].info.candidates);
-        json_key(w, "largest");
-        json_int(w, (long)r[i].info.largest);
-        json_key(w, "symmetric");
-        json_bool(w, r[i].info.symmetric != 0);
-        json_key(w, "contrast");
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.contrast : 0.0);
-        json_key(w, "spacing_px");
-        json_arr_begin_flat(w);
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.min_spacing_px : 0.0);
-        json_num(w, r[i].status == VVS_OK ? (double)r[i].info.max_spacing_px : 0.0);
-        json_arr_end(w);
-        json_key(w, "ms");
-        json_num(w, r[i].ms);
-        json_obj_end(w);
+        vvs_json_obj_begin(w);
+        vvs_json_key(w, "path");
+        vvs_json_str(w, r[i].path);
+        vvs_json_key(w, "name");
+        vvs_json_str(w, r[i].name);
+        vvs_json_key(w, "found");
+        vvs_json_bool(w, r[i].status == VVS_OK);
+        vvs_json_key(w, "status");
+        vvs_json_str(w, cli_status_name(r[i].status));
+        vvs_json_key(w, "n_points");
+        vvs_json_int(w, (long)r[i].n);
+        vvs_json_key(w, "detail");
+        vvs_json_str(w, r[i].detail[0] ? r[i].detail : NULL);
+        vvs_json_key(w, "candidates");
+        vvs_json_int(w, (long)r[i].info.candidates);
+        vvs_json_key(w, "largest");
+        vvs_json_int(w, (long)r[i].info.largest);
+        vvs_json_key(w, "symmetric");
+        vvs_json_bool(w, r[i].info.symmetric != 0);
+        vvs_json_key(w, "contrast");
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.contrast : 0.0);
+        vvs_json_key(w, "spacing_px");
+        vvs_json_arr_begin_flat(w);
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.min_spacing_px : 0.0);
+        vvs_json_num(w, r[i].status == VVS_OK ? (double)r[i].info.max_spacing_px : 0.0);
+        vvs_json_arr_end(w);
+        vvs_json_key(w, "ms");
+        vvs_json_num(w, r[i].ms);
+        vvs_json_obj_end(w);
     }
-    json_arr_end(w);
+    vvs_json_arr_end(w);
 }

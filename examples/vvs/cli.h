@@ -10,12 +10,12 @@
 
 #include <stdio.h>
 #include "vvs.h"
-#include "diag.h"
-#include "json.h"
-#include "pts.h"
+#include "vvs/host/diag.h"
+#include "vvs/host/json.h"
+#include "vvs/host/pts.h"
 #include "vvs/target.h"
 #include "vvs/detect.h"
-#include "track.h"
+#include "vvs/track.h"
 #include "vvs/host/file_list.h"
 #include "vvs/host/image_views.h"
 #include "vvs/outliers.h"
@@ -45,7 +45,7 @@ __attribute__((format(printf, 2, 3)))
 void cli_error(const char *cmd, const char *fmt, ...);
 
 /* Print a reader's diagnostic as "vvs CMD: path:line: message". */
-void cli_diag(const char *cmd, const char *path, const diag *d);
+void cli_diag(const char *cmd, const char *path, const vvs_diag *d);
 
 /* Where a command's report (or JSON) goes: standard error when one of its
  * output files (either may be NULL) is "-", i.e. standard output carries
@@ -115,7 +115,7 @@ int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t 
 
 /* Read a .pts file into the tool's static set (storage sized to the file).
  * 0 on success; -1 with "path:line: message" printed. */
-int cli_load_points(const char *cmd, const char *path, pts_set **out);
+int cli_load_points(const char *cmd, const char *path, vvs_pts_set **out);
 
 /* --target SPEC (targetspec.h).  0 on success; -1 with a message printed. */
 int cli_parse_target(const char *cmd, const char *spec, vvs_target *t);
@@ -142,14 +142,14 @@ double cli_now_ms(void);
  * 0 on success (targets found or not); -1 with a message printed for an
  * unreadable image or mixed sizes. */
 int cli_detect_images(const char *cmd, const vvs_target *t, char *const *paths, int n,
-                      pts_set **out, vvs_image_view_result *res);
+                      vvs_pts_set **out, vvs_image_view_result *res);
 
 /* Summary line: "left01.pgm: found 54 points" or "...: NOT FOUND (why)". */
 void cli_print_image(FILE *f, const vvs_image_view_result *r);
 /* "images: N (k with the target, m without)" and a line per image. */
 void cli_print_images(FILE *f, const vvs_image_view_result *r, int32_t n);
 /* The "images" array of the JSON outputs (a key must be pending). */
-void cli_json_images(json_writer *w, const vvs_image_view_result *r, int32_t n);
+void cli_json_images(vvs_json_writer *w, const vvs_image_view_result *r, int32_t n);
 
 /* --- naming ------------------------------------------------------------- */
 

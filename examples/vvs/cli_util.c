@@ -8,10 +8,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "camfile.h"
-#include "numparse.h"
-#include "targetspec.h"
-#include "textfile.h"
+#include "vvs/host/camfile.h"
+#include "vvs/host/numparse.h"
+#include "vvs/host/targetspec.h"
+#include "vvs/host/textfile.h"
 
 void cli_error(const char *cmd, const char *fmt, ...)
 {
@@ -23,7 +23,7 @@ void cli_error(const char *cmd, const char *fmt, ...)
     fputc('\n', stderr);
 }
 
-void cli_diag(const char *cmd, const char *path, const diag *d)
+void cli_diag(const char *cmd, const char *path, const vvs_diag *d)
 {
     if (d->line > 0)
         fprintf(stderr, "vvs %s: %s:%d: %s\n", cmd, path, (int)d->line, d->msg);
@@ -131,7 +131,7 @@ int cli_parse_reals(const char *s, vvs_real *out, int n)
     for (;;) {
         const char *c = strchr(p, ',');
         size_t len = c ? (size_t)(c - p) : strlen(p);
-        if (k >= n || num_parse_real(p, len, &out[k]) != NUM_OK)
+        if (k >= n || vvs_num_parse_real(p, len, &out[k]) != VVS_NUM_OK)
             return -1;
         k++;
         if (!c)
@@ -143,7 +143,7 @@ int cli_parse_reals(const char *s, vvs_real *out, int n)
 
 int cli_parse_long(const char *s, long lo, long hi, long *out)
 {
-    return num_parse_int(s, strlen(s), lo, hi, out) == NUM_OK ? 0 : -1;
+    return vvs_num_parse_int(s, strlen(s), lo, hi, out) == VVS_NUM_OK ? 0 : -1;
 }
 
 static uint32_t bit(int i)
@@ -244,8 +244,8 @@ int cli_parse_fix(const char *cmd, const char *names, vvs_model model, uint32_t 
 
 int cli_parse_target(const char *cmd, const char *spec, vvs_target *t)
 {
-    diag d;
-    if (targetspec_parse(spec, t, &d) != VVS_OK) {
+    vvs_diag d;
+    if (vvs_targetspec_parse(spec, t, &d) != VVS_OK) {
         cli_error(cmd, "--target: %s", d.msg);
         return -1;
     }
@@ -256,8 +256,8 @@ int cli_parse_size(const char *s, int32_t *w, int32_t *h)
 {
     const char *x = strchr(s, 'x');
     long a, b;
-    if (!x || num_parse_int(s, (size_t)(x - s), 1, 32768, &a) != NUM_OK ||
-        num_parse_int(x + 1, strlen(x + 1), 1, 32768, &b) != NUM_OK)
+    if (!x || vvs_num_parse_int(s, (size_t)(x - s), 1, 32768, &a) != VVS_NUM_OK ||
+        vvs_num_parse_int(x + 1, strlen(x + 1), 1, 32768, &b) != VVS_NUM_OK)
         return -1;
     *w = (int32_t)a;
     *h = (int32_t)b;
@@ -271,8 +271,8 @@ int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_c
         return -1;
     }
     if (camera) {
-        diag d;
-        if (camfile_read(camera, cam, NULL, &d) != VVS_OK) {
+        vvs_diag d;
+        if (vvs_camfile_read(camera, cam, NULL, &d) != VVS_OK) {
             cli_diag(cmd, camera, &d);
             return -1;
         }
@@ -293,7 +293,7 @@ int cli_glob(const char *cmd, const char *pattern, vvs_file_list *l, char ***pat
 {
     char **np;
     int32_t k, n0 = l->n;
-    diag d;
+    vvs_diag d;
     if (vvs_file_list_glob(l, pattern, &d) != VVS_OK) {
         cli_error(cmd, "--images: %s", d.msg);
         return -1;
@@ -340,15 +340,15 @@ int32_t cli_flag_outliers(cli_view_result *v, int32_t n)
 }
 
 /* The view table is large (VVS_MAX_VIEWS entries): static, one per run. */
-static pts_set g_points;
+static vvs_pts_set g_points;
 
-int cli_load_points(const char *cmd, const char *path, pts_set **out)
+int cli_load_points(const char *cmd, const char *path, vvs_pts_set **out)
 {
     char *text = NULL;
     size_t len = 0, cap;
     vvs_point *storage;
-    diag d;
-    vvs_err rc = textfile_read(path, &text, &len, &d);
+    vvs_diag d;
+    vvs_err rc = vvs_textfile_read(path, &text, &len, &d);
     if (rc != VVS_OK) {
         cli_diag(cmd, path, &d);
         return -1;
@@ -366,13 +366,13 @@ int cli_load_points(const char *cmd, const char *path, pts_set **out)
         cli_error(cmd, "%s: out of memory", path);
         return -1;
     }
-    pts_init(&g_points, storage, (int32_t)cap);
-    rc = pts_parse(&g_points, text, len, &d);
+    vvs_pts_init(&g_points, storage, (int32_t)cap);
+    rc = vvs_pts_parse(&g_points, text, len, &d);
     free(text);
     if (rc != VVS_OK) {
         cli_diag(cmd, path, &d);
         free(storage);
-        pts_init(&g_points, NULL, 0);
+        vvs_pts_init(&g_points, NULL, 0);
         return -1;
     }
     *out = &g_points;

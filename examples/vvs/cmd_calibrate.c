@@ -23,10 +23,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 #include "scene.h"
 #include "source.h"
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 #include "vvs/calib_start.h"
 #include "vvs/host/collect.h"
 
@@ -112,7 +112,7 @@ typedef struct calib_run {
     char **images;            /* IMAGE... then the files of --images */
     int nimages;
     vvs_file_list glob;
-    pts_set *ps;
+    vvs_pts_set *ps;
     vvs_model model;
     uint32_t fix;
     vvs_solve_opts opts;
@@ -132,7 +132,7 @@ typedef struct calib_run {
     int *use;
     int32_t n_out, n_drop, has_truth;
     vvs_source src;
-    char errbuf[256], spec[TARGETSPEC_MAX_LEN], desc[256];
+    char errbuf[256], spec[VVS_TARGETSPEC_MAX_LEN], desc[256];
 } calib_run;
 
 /* One solve over the views with use[i] set (all when use is NULL):
@@ -141,7 +141,7 @@ typedef struct calib_run {
 static vvs_err solve(calib_run *r, const int *use, vvs_camera *cam, vvs_report *rep, char *errbuf,
                      size_t errcap)
 {
-    const pts_set *ps = r->ps;
+    const vvs_pts_set *ps = r->ps;
     size_t nv = (size_t)ps->nviews;
     vvs_view *views = malloc(nv * sizeof *views);
     vvs_pose *vp = malloc(nv * sizeof *vp), *guess = malloc(nv * sizeof *guess);
@@ -166,7 +166,7 @@ static vvs_err solve(calib_run *r, const int *use, vvs_camera *cam, vvs_report *
     if (r->a.intr) {
         rc = vvs_calib_start_poses(cam, views, m, guess, has_guess, vp, &failed);
         if (rc != VVS_OK) {
-            const pts_view *v = &ps->views[index[failed]];
+            const vvs_pts_view *v = &ps->views[index[failed]];
             if (v->line > 0)
                 snprintf(errbuf, errcap, "initial pose of view '%s' (%s:%d): %s", v->name,
                          r->a.points, (int)v->line, vvs_strerror(rc));
@@ -175,9 +175,9 @@ static vvs_err solve(calib_run *r, const int *use, vvs_camera *cam, vvs_report *
                          vvs_strerror(rc));
         }
         if (rc == VVS_OK)
-            rc = vvs_calib_solve(cam, views, m, vp, &r->opts, r->work, r->work_len, rep, vr);
+            rc = vvs_calib_solve(cam, views, m, &r->opts, r->work, r->work_len, vp, rep, vr);
     } else {
-        rc = vvs_calibrate(cam, views, m, vp, &r->opts, r->work, r->work_len, rep, vr);
+        rc = vvs_calibrate(cam, views, m, &r->opts, r->work, r->work_len, vp, rep, vr);
     }
     if (rc != VVS_OK && errbuf[0] == '\0')
         snprintf(errbuf, errcap, "calibration failed: %s", vvs_strerror(rc));
@@ -277,13 +277,13 @@ static int setup_synthetic(calib_run *r, src_config *sc, int32_t nviews)
             r->truth_cam.height = sc->c.height > 0 ? sc->c.height : 480;
         }
     } else {
-        scene_opts so;
+        vvs_scene_opts so;
         memset(&so, 0, sizeof so);
         so.model = r->model;
         so.fix = r->fix;
         so.width = sc->c.width > 0 ? sc->c.width : 640;
         so.height = sc->c.height > 0 ? sc->c.height : 480;
-        scene_truth_camera(&so, &r->truth_cam);
+        vvs_scene_truth_camera(&so, &r->truth_cam);
     }
     sc->c.synth.target = r->target;
     sc->c.synth.cam = r->truth_cam;
@@ -334,10 +334,10 @@ static void progress(void *user, int32_t kept, int32_t wanted, uint32_t sequence
 /* Views collected from a frame source: 0, or the exit status. */
 static int collect_live(calib_run *r)
 {
-    static pts_set collected; /* large: one per run */
+    static vvs_pts_set collected; /* large: one per run */
     vvs_collect_opts co;
     vvs_point *storage;
-    diag d;
+    vvs_diag d;
     memset(&co, 0, sizeof co);
     if (open_live(r, &co) != 0)
         return CLI_USAGE;
@@ -361,7 +361,7 @@ static int collect_live(calib_run *r)
         cli_error(r->cmd, "out of memory");
         return CLI_USAGE;
     }
-    pts_init(&collected, storage, co.nviews * r->target.rows * r->target.cols);
+    vvs_pts_init(&collected, storage, co.nviews * r->target.rows * r->target.cols);
     r->ps = &collected;
     if (vvs_collect_views(&r->src, &r->target, &co, &collected, r->truth_poses, &r->cst, &d) !=
         VVS_OK) {
@@ -426,7 +426,7 @@ static int load_views(calib_run *r)
         return cli_load_points(r->cmd, r->a.points, &r->ps) != 0 ? CLI_USAGE : 0;
     if (cli_parse_target(r->cmd, r->a.target, &r->target) != 0)
         return CLI_USAGE;
-    targetspec_format(&r->target, r->spec, sizeof r->spec);
+    vvs_targetspec_format(&r->target, r->spec, sizeof r->spec);
     if (r->a.camera && !(live && r->a.src.kind == VVS_SOURCE_SYNTHETIC)) {
         cli_error(r->cmd, "--camera is for --synthetic only (the camera to render with)");
         return CLI_USAGE;
@@ -535,8 +535,8 @@ static int report(calib_run *r)
     cli_result res;
     int32_t i;
     if (r->rc == VVS_OK && r->a.output) {
-        diag d;
-        if (camfile_write_file(r->a.output, &r->cam, (double)r->rep.err.rms_px, &d) != VVS_OK) {
+        vvs_diag d;
+        if (vvs_camfile_write_file(r->a.output, &r->cam, (double)r->rep.err.rms_px, &d) != VVS_OK) {
             cli_diag(r->cmd, r->a.output, &d);
             return CLI_USAGE;
         }

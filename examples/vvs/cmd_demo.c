@@ -39,7 +39,7 @@ static const char usage[] =
     "Exit status 1 if a value misses its bound.\n";
 
 static vvs_point g_storage[(DEMO_VIEWS + 1) * SCENE_MAX_OBJ];
-static pts_set g_set;
+static vvs_pts_set g_set;
 static vvs_real g_work[VVS_CALIB_WORK_LEN(DEMO_VIEWS)];
 
 static int check(int *ok, int pass)
@@ -113,7 +113,7 @@ static void print_solver(const vvs_report *rep)
 
 /* 1. multi-view calibration: *cam from the views of scene o (truth *truth,
  * poses poses_true).  0, or the exit status on failure. */
-static int demo_calibrate(uint64_t seed, scene_opts *o, vvs_camera *truth, vvs_camera *cam,
+static int demo_calibrate(uint64_t seed, vvs_scene_opts *o, vvs_camera *truth, vvs_camera *cam,
                           vvs_pose *poses_true, int *ok)
 {
     vvs_pose poses[DEMO_VIEWS];
@@ -131,8 +131,8 @@ static int demo_calibrate(uint64_t seed, scene_opts *o, vvs_camera *truth, vvs_c
     o->seed = seed;
     o->width = 640;
     o->height = 480;
-    scene_truth_camera(o, truth);
-    pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
+    vvs_scene_truth_camera(o, truth);
+    vvs_pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
     rc = scene_make(o, truth, &g_set, poses_true, NULL);
     if (rc != VVS_OK) {
         cli_error("demo", "making the synthetic views failed: %s", vvs_strerror(rc));
@@ -153,8 +153,8 @@ static int demo_calibrate(uint64_t seed, scene_opts *o, vvs_camera *truth, vvs_c
     cam->height = o->height;
     memset(&opts, 0, sizeof opts);
     opts.fix = o->fix;
-    rc = vvs_calibrate(cam, views, DEMO_VIEWS, poses, &opts, g_work,
-                       sizeof g_work / sizeof g_work[0], &rep, vrep);
+    rc = vvs_calibrate(cam, views, DEMO_VIEWS, &opts, g_work, sizeof g_work / sizeof g_work[0],
+                       poses, &rep, vrep);
     if (rc != VVS_OK) {
         printf("  calibration FAILED: %s\n", vvs_strerror(rc));
         print_solver(&rep);
@@ -187,7 +187,7 @@ static int demo_calibrate(uint64_t seed, scene_opts *o, vvs_camera *truth, vvs_c
 }
 
 /* 2. pose of a new view with the calibrated camera.  0 or the exit status. */
-static int demo_pose(uint64_t seed, const scene_opts *o, const vvs_camera *truth,
+static int demo_pose(uint64_t seed, const vvs_scene_opts *o, const vvs_camera *truth,
                      const vvs_camera *cam, vvs_pose *pose_true, int *ok)
 {
     static vvs_vec3 obj[SCENE_MAX_OBJ];
@@ -195,16 +195,16 @@ static int demo_pose(uint64_t seed, const scene_opts *o, const vvs_camera *truth
     vvs_pose est;
     vvs_real amb = VVS_R(0.0);
     vvs_report rep;
-    synth_rng rng;
+    vvs_rng rng;
     vvs_err rc;
-    int32_t nobj = scene_target(o, obj, SCENE_MAX_OBJ);
+    int32_t nobj = vvs_scene_target(o, obj, SCENE_MAX_OBJ);
     printf("\n2. Pose: a new view (tilt 30 deg), no initial guess, calibrated camera\n");
-    synth_seed(&rng, seed + 1);
-    rc = scene_view_pose(o, truth, obj, nobj, 0, 1, 30.0, 200.0, 5.0, pose_true);
+    vvs_rng_seed(&rng, seed + 1);
+    rc = vvs_scene_view_pose(o, truth, obj, nobj, 0, 1, 30.0, 200.0, 5.0, pose_true);
     if (rc == VVS_OK)
-        rc = synth_observe(truth, pose_true, obj, nobj, 0.2, &rng, pts);
+        rc = vvs_synth_observe(truth, pose_true, obj, nobj, 0.2, &rng, pts);
     if (rc == VVS_OK)
-        rc = vvs_pose_estimate(cam, pts, nobj, NULL, &est, &rep, &amb);
+        rc = vvs_pose_estimate(cam, pts, nobj, NULL, &est, &amb, &rep);
     if (rc != VVS_OK) {
         printf("  pose FAILED: %s\n", vvs_strerror(rc));
         return CLI_SOLVE_FAILED;
@@ -218,9 +218,9 @@ static int demo_pose(uint64_t seed, const scene_opts *o, const vvs_camera *truth
 
 /* 3. the paper: radial model, one image of the 3-D rig.  0 or the exit
  * status. */
-static int demo_paper(uint64_t seed, const scene_opts *o, int *ok)
+static int demo_paper(uint64_t seed, const vvs_scene_opts *o, int *ok)
 {
-    scene_opts r = *o;
+    vvs_scene_opts r = *o;
     vvs_camera rtruth, rcam;
     vvs_pose rpose_true, rpose;
     vvs_view rview;
@@ -235,8 +235,8 @@ static int demo_paper(uint64_t seed, const scene_opts *o, int *ok)
     r.seed = seed + 2;
     printf("\n3. The paper's set-up: one image of its three-plane rig (192 points),\n"
            "   its radial model (Kd in 1/px^2, at the observed pixel), 0.2 px noise\n");
-    scene_truth_camera(&r, &rtruth);
-    pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
+    vvs_scene_truth_camera(&r, &rtruth);
+    vvs_pts_init(&g_set, g_storage, (int32_t)(sizeof g_storage / sizeof g_storage[0]));
     rc = scene_make(&r, &rtruth, &g_set, &rpose_true, NULL);
     if (rc != VVS_OK) {
         cli_error("demo", "making the rig view failed: %s", vvs_strerror(rc));
@@ -249,7 +249,7 @@ static int demo_paper(uint64_t seed, const scene_opts *o, int *ok)
     rcam.width = r.width;
     rcam.height = r.height;
     memset(&opts, 0, sizeof opts);
-    rc = vvs_calibrate(&rcam, &rview, 1, &rpose, &opts, g_work, sizeof g_work / sizeof g_work[0],
+    rc = vvs_calibrate(&rcam, &rview, 1, &opts, g_work, sizeof g_work / sizeof g_work[0], &rpose,
                        &rep, vrep);
     if (rc != VVS_OK) {
         printf("  calibration FAILED: %s\n", vvs_strerror(rc));
@@ -273,7 +273,7 @@ static const cli_option demo_options[] = {
 
 int cmd_demo(int argc, char **argv)
 {
-    scene_opts o;
+    vvs_scene_opts o;
     vvs_camera truth, cam;
     vvs_pose poses_true[DEMO_VIEWS + 1];
     demo_args a;

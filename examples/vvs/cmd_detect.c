@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
-#include "targetspec.h"
+#include "vvs/host/imgfile.h"
+#include "vvs/host/targetspec.h"
 
 static const char usage[] =
     "usage: vvs detect --target SPEC IMAGE... [--images GLOB] [-o POINTS.pts] [--json]\n"
@@ -54,10 +54,10 @@ int cmd_detect(int argc, char **argv)
     int nimages = 0, p, rc_exit = CLI_USAGE;
     int32_t found = 0;
     vvs_target t;
-    pts_set *ps = NULL;
+    vvs_pts_set *ps = NULL;
     vvs_image_view_result *res = NULL;
     FILE *rep;
-    char spec[TARGETSPEC_MAX_LEN];
+    char spec[VVS_TARGETSPEC_MAX_LEN];
 
     memset(&a, 0, sizeof a);
     memset(&glob, 0, sizeof glob);
@@ -69,7 +69,7 @@ int cmd_detect(int argc, char **argv)
     tab.args = &a;
     p = cli_parse(cmd, argc, argv, &tab, 1, images, &nimages);
     if (p == CLI_PARSE_HELP) {
-        printf(usage, image_readable_list());
+        printf(usage, vvs_imgfile_readable_list());
         rc_exit = cli_usage_check(cmd, usage, &tab, 1) == 0 ? CLI_OK : CLI_USAGE;
         goto out;
     }
@@ -100,37 +100,37 @@ int cmd_detect(int argc, char **argv)
     if (cli_detect_images(cmd, &t, images, nimages, &ps, res) != 0)
         goto out;
     found = ps->nviews;
-    targetspec_format(&t, spec, sizeof spec);
+    vvs_targetspec_format(&t, spec, sizeof spec);
     if (a.output && found > 0) {
-        diag d;
-        if (pts_write_file(a.output, ps, &d) != VVS_OK) {
+        vvs_diag d;
+        if (vvs_pts_write_file(a.output, ps, &d) != VVS_OK) {
             cli_diag(cmd, a.output, &d);
             goto out;
         }
     }
     if (a.json) {
-        json_writer w;
-        json_init(&w, rep, 1);
-        json_obj_begin(&w);
-        json_key(&w, "command");
-        json_str(&w, cmd);
-        json_key(&w, "status");
-        json_str(&w, found == nimages ? "ok" : "not_found");
-        json_key(&w, "target");
-        json_str(&w, spec);
-        json_key(&w, "image_size");
-        json_arr_begin_flat(&w);
-        json_int(&w, (long)ps->width);
-        json_int(&w, (long)ps->height);
-        json_arr_end(&w);
-        json_key(&w, "n_found");
-        json_int(&w, (long)found);
-        json_key(&w, "output");
-        json_str(&w, a.output && found > 0 ? a.output : NULL);
-        json_key(&w, "images");
+        vvs_json_writer w;
+        vvs_json_init(&w, rep, 1);
+        vvs_json_obj_begin(&w);
+        vvs_json_key(&w, "command");
+        vvs_json_str(&w, cmd);
+        vvs_json_key(&w, "status");
+        vvs_json_str(&w, found == nimages ? "ok" : "not_found");
+        vvs_json_key(&w, "target");
+        vvs_json_str(&w, spec);
+        vvs_json_key(&w, "image_size");
+        vvs_json_arr_begin_flat(&w);
+        vvs_json_int(&w, (long)ps->width);
+        vvs_json_int(&w, (long)ps->height);
+        vvs_json_arr_end(&w);
+        vvs_json_key(&w, "n_found");
+        vvs_json_int(&w, (long)found);
+        vvs_json_key(&w, "output");
+        vvs_json_str(&w, a.output && found > 0 ? a.output : NULL);
+        vvs_json_key(&w, "images");
         cli_json_images(&w, res, nimages);
-        json_obj_end(&w);
-        if (json_end(&w) != VVS_OK) {
+        vvs_json_obj_end(&w);
+        if (vvs_json_end(&w) != VVS_OK) {
             cli_error(cmd, "writing the JSON output failed");
             goto out;
         }

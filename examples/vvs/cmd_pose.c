@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "targetspec.h"
+#include "vvs/host/targetspec.h"
 
 static const char usage[] =
     "usage: vvs pose --points FILE (--camera FILE | --intrinsics px,py,u0,v0) [options]\n"
@@ -63,8 +63,8 @@ typedef struct pose_run {
     int nimages, nfound;
     vvs_file_list glob;
     vvs_image_view_result *imres;
-    char spec[TARGETSPEC_MAX_LEN];
-    pts_set *ps;
+    char spec[VVS_TARGETSPEC_MAX_LEN];
+    vvs_pts_set *ps;
     vvs_camera cam;
     vvs_solve_opts opts;
     cli_view_result *vres;
@@ -123,7 +123,7 @@ static int load_views(pose_run *r)
         return cli_load_points(r->cmd, r->a.points, &r->ps);
     if (cli_parse_target(r->cmd, r->a.target, &t) != 0)
         return -1;
-    targetspec_format(&t, r->spec, sizeof r->spec);
+    vvs_targetspec_format(&t, r->spec, sizeof r->spec);
     if (r->a.glob && cli_glob(r->cmd, r->a.glob, &r->glob, &r->images, &r->nimages) != 0)
         return -1;
     if (r->nimages == 0) {
@@ -146,7 +146,7 @@ static int load_views(pose_run *r)
 static int check_size(pose_run *r)
 {
     vvs_camera *cam = &r->cam;
-    const pts_set *ps = r->ps;
+    const vvs_pts_set *ps = r->ps;
     if (cam->width > 0 && (cam->width != ps->width || cam->height != ps->height)) {
         /* Intrinsics are tied to the image size they were calibrated at. */
         if (r->a.points)
@@ -173,7 +173,7 @@ static int check_size(pose_run *r)
 /* Solve view i and account for it. */
 static void solve_view(pose_run *r, int32_t i)
 {
-    const pts_view *pv = &r->ps->views[i];
+    const vvs_pts_view *pv = &r->ps->views[i];
     const vvs_point *pts = r->ps->pts + pv->first;
     cli_view_result *v = &r->vres[i];
     vvs_report rep;
@@ -191,7 +191,7 @@ static void solve_view(pose_run *r, int32_t i)
         vvs_pose tmp;
         int32_t planar = 0;
         v->method = "estimate";
-        rc = vvs_pose_estimate(&r->cam, pts, pv->n, &r->opts, &pose, &rep, &amb);
+        rc = vvs_pose_estimate(&r->cam, pts, pv->n, &r->opts, &pose, &amb, &rep);
         /* The ambiguity is reported for planar targets only (0: both
          * starts reached the same minimum); ask the initialiser which. */
         if (rc == VVS_OK && vvs_pose_init(&r->cam, pts, pv->n, &tmp, NULL, &planar) == VVS_OK &&

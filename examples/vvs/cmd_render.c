@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
-#include "synth.h"
-#include "targetspec.h"
+#include "vvs/host/imgfile.h"
+#include "vvs/synth.h"
+#include "vvs/host/targetspec.h"
 #include "vvs/render.h"
 
 static const char usage[] =
@@ -188,7 +188,7 @@ static int parse_pose(render_run *r)
     vvs_target_point(&r->t, r->t.rows * r->t.cols - 1, &c);
     c.x *= VVS_R(0.5);
     c.y *= VVS_R(0.5);
-    synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &r->cMo);
+    vvs_synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &r->cMo);
     return 0;
 }
 
@@ -260,15 +260,15 @@ static int setup(render_run *r, int argc, char **argv)
 /* --truth: the exact points as a one-view .pts file. */
 static int write_truth(render_run *r)
 {
-    static pts_set set;
+    static vvs_pts_set set;
     vvs_point *store = malloc((size_t)r->npts * sizeof *store);
     vvs_real pv[6];
-    char name[PTS_NAME_MAX];
+    char name[VVS_PTS_NAME_MAX];
     const char *b = base_name(r->a.output);
     size_t bl = strlen(b), j;
-    diag d;
-    if (bl > PTS_NAME_MAX - 1)
-        b += bl - (PTS_NAME_MAX - 1);
+    vvs_diag d;
+    if (bl > VVS_PTS_NAME_MAX - 1)
+        b += bl - (VVS_PTS_NAME_MAX - 1);
     for (j = 0; b[j]; j++)
         name[j] = (b[j] > ' ' && b[j] < 127) ? b[j] : '_';
     name[j] = '\0';
@@ -276,12 +276,12 @@ static int write_truth(render_run *r)
         cli_error(r->cmd, "out of memory");
         return -1;
     }
-    pts_init(&set, store, r->npts);
+    vvs_pts_init(&set, store, r->npts);
     set.width = r->w;
     set.height = r->h;
     vvs_pose_to_vec(&r->cMo, pv);
-    if (pts_add_view(&set, name, pv, r->tp, r->npts, &d) != VVS_OK ||
-        pts_write_file(r->a.truth, &set, &d) != VVS_OK) {
+    if (vvs_pts_add_view(&set, name, pv, r->tp, r->npts, &d) != VVS_OK ||
+        vvs_pts_write_file(r->a.truth, &set, &d) != VVS_OK) {
         cli_diag(r->cmd, r->a.truth, &d);
         free(store);
         return -1;
@@ -294,10 +294,10 @@ static int write_truth(render_run *r)
 static int render(render_run *r)
 {
     int32_t w = r->w, h = r->h, inside = 0, k;
-    char spec[TARGETSPEC_MAX_LEN], comment[256];
+    char spec[VVS_TARGETSPEC_MAX_LEN], comment[256];
     vvs_image_mut frame;
     vvs_image view;
-    diag d;
+    vvs_diag d;
     vvs_err e;
     r->npts = r->t.rows * r->t.cols;
     r->pix = malloc((size_t)w * (size_t)h);
@@ -311,8 +311,8 @@ static int render(render_run *r)
     frame.width = w;
     frame.height = h;
     frame.stride = w;
-    e = vvs_render_target(&r->t, &r->cam, &r->cMo, &r->ro, &frame, r->work,
-                          VVS_RENDER_WORK_LEN(w), r->tp, r->npts);
+    e = vvs_render_target(&r->t, &r->cam, &r->cMo, &r->ro, r->work, VVS_RENDER_WORK_LEN(w),
+                          &frame, r->tp, r->npts);
     if (e != VVS_OK) {
         if (e == VVS_ERR_BEHIND_CAMERA)
             cli_error(r->cmd, "cannot render: a point of the target is behind the camera (check "
@@ -325,14 +325,14 @@ static int render(render_run *r)
         if (r->tp[k].img.x >= VVS_R(-0.5) && r->tp[k].img.y >= VVS_R(-0.5) &&
             r->tp[k].img.x < (vvs_real)w - VVS_R(0.5) && r->tp[k].img.y < (vvs_real)h - VVS_R(0.5))
             inside++;
-    targetspec_format(&r->t, spec, sizeof spec);
+    vvs_targetspec_format(&r->t, spec, sizeof spec);
     snprintf(comment, sizeof comment, "vvs render %s", spec);
     view.data = r->pix;
     view.width = w;
     view.height = h;
     view.stride = w;
     view.pixel_stride = 1;
-    if (image_write(r->a.output, &view, comment, &d) != VVS_OK) {
+    if (vvs_imgfile_write(r->a.output, &view, comment, &d) != VVS_OK) {
         cli_diag(r->cmd, r->a.output, &d);
         return CLI_USAGE;
     }

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camfile.h"
+#include "vvs/host/camfile.h"
 #include "scene.h"
 
 static const char usage[] =
@@ -51,7 +51,7 @@ static const cli_option synth_options[] = {
 };
 
 /* --image WxH. */
-static int parse_image(const char *cmd, const char *image_s, scene_opts *o)
+static int parse_image(const char *cmd, const char *image_s, vvs_scene_opts *o)
 {
     char wbuf[16];
     const char *x = strchr(image_s, 'x');
@@ -73,7 +73,7 @@ static int parse_image(const char *cmd, const char *image_s, scene_opts *o)
 }
 
 /* The scene options from a: 0 or -1. */
-static int scene_options(const char *cmd, const synth_args *a, scene_opts *o)
+static int scene_options(const char *cmd, const synth_args *a, vvs_scene_opts *o)
 {
     long n;
     memset(o, 0, sizeof *o);
@@ -115,83 +115,83 @@ static int scene_options(const char *cmd, const synth_args *a, scene_opts *o)
     return a->image ? parse_image(cmd, a->image, o) : 0;
 }
 
-static void json_pose(json_writer *w, const vvs_pose *p)
+static void json_pose(vvs_json_writer *w, const vvs_pose *p)
 {
     vvs_real v[6];
     int k;
     vvs_pose_to_vec(p, v);
-    json_arr_begin_flat(w);
+    vvs_json_arr_begin_flat(w);
     for (k = 0; k < 6; k++)
-        json_num(w, (double)v[k]);
-    json_arr_end(w);
+        vvs_json_num(w, (double)v[k]);
+    vvs_json_arr_end(w);
 }
 
 /* The truth as JSON: 0, or -1 when writing failed. */
-static int print_truth(FILE *rep, const vvs_camera *cam, const pts_set *set,
+static int print_truth(FILE *rep, const vvs_camera *cam, const vvs_pts_set *set,
                        const vvs_pose *poses, int32_t nviews)
 {
-    json_writer w;
+    vvs_json_writer w;
     int32_t i, np = vvs_model_nparams(cam->model);
-    json_init(&w, rep, 1);
-    json_obj_begin(&w);
-    json_key(&w, "model");
-    json_str(&w, vvs_model_name(cam->model));
-    json_key(&w, "image_size");
-    json_arr_begin_flat(&w);
-    json_int(&w, (long)cam->width);
-    json_int(&w, (long)cam->height);
-    json_arr_end(&w);
-    json_key(&w, "intrinsics");
-    json_obj_begin(&w);
+    vvs_json_init(&w, rep, 1);
+    vvs_json_obj_begin(&w);
+    vvs_json_key(&w, "model");
+    vvs_json_str(&w, vvs_model_name(cam->model));
+    vvs_json_key(&w, "image_size");
+    vvs_json_arr_begin_flat(&w);
+    vvs_json_int(&w, (long)cam->width);
+    vvs_json_int(&w, (long)cam->height);
+    vvs_json_arr_end(&w);
+    vvs_json_key(&w, "intrinsics");
+    vvs_json_obj_begin(&w);
     for (i = 0; i < 4; i++) {
-        json_key(&w, vvs_param_name(cam->model, i));
-        json_num(&w, (double)cam->p[i]);
+        vvs_json_key(&w, vvs_param_name(cam->model, i));
+        vvs_json_num(&w, (double)cam->p[i]);
     }
-    json_obj_end(&w);
-    json_key(&w, "distortion");
-    json_obj_begin(&w);
+    vvs_json_obj_end(&w);
+    vvs_json_key(&w, "distortion");
+    vvs_json_obj_begin(&w);
     for (i = 4; i < np; i++) {
-        json_key(&w, vvs_param_name(cam->model, i));
-        json_num(&w, (double)cam->p[i]);
+        vvs_json_key(&w, vvs_param_name(cam->model, i));
+        vvs_json_num(&w, (double)cam->p[i]);
     }
-    json_obj_end(&w);
-    json_key(&w, "views");
-    json_arr_begin(&w);
+    vvs_json_obj_end(&w);
+    vvs_json_key(&w, "views");
+    vvs_json_arr_begin(&w);
     for (i = 0; i < nviews; i++) {
-        json_obj_begin(&w);
-        json_key(&w, "name");
-        json_str(&w, set->views[i].name);
-        json_key(&w, "pose");
+        vvs_json_obj_begin(&w);
+        vvs_json_key(&w, "name");
+        vvs_json_str(&w, set->views[i].name);
+        vvs_json_key(&w, "pose");
         json_pose(&w, &poses[i]);
-        json_obj_end(&w);
+        vvs_json_obj_end(&w);
     }
-    json_arr_end(&w);
-    json_obj_end(&w);
-    return json_end(&w) == VVS_OK ? 0 : -1;
+    vvs_json_arr_end(&w);
+    vvs_json_obj_end(&w);
+    return vvs_json_end(&w) == VVS_OK ? 0 : -1;
 }
 
 /* Make the scene, write it (and the truth): the exit status. */
-static int make(const char *cmd, const synth_args *a, const scene_opts *o, FILE *rep,
+static int make(const char *cmd, const synth_args *a, const vvs_scene_opts *o, FILE *rep,
                 vvs_point *storage, vvs_pose *poses)
 {
-    static pts_set set;
+    static vvs_pts_set set;
     vvs_camera cam;
-    synth_rng grng;
-    diag d;
+    vvs_rng grng;
+    vvs_diag d;
     vvs_err rc;
-    scene_truth_camera(o, &cam);
-    pts_init(&set, storage, o->nviews * SCENE_MAX_OBJ);
-    synth_seed(&grng, o->seed ^ 0x5eedULL);
+    vvs_scene_truth_camera(o, &cam);
+    vvs_pts_init(&set, storage, o->nviews * SCENE_MAX_OBJ);
+    vvs_rng_seed(&grng, o->seed ^ 0x5eedULL);
     rc = scene_make(o, &cam, &set, poses, a->guess ? &grng : NULL);
     if (rc != VVS_OK) {
         cli_error(cmd, "cannot make the scene: %s", vvs_strerror(rc));
         return CLI_SOLVE_FAILED;
     }
-    if (pts_write_file(a->output, &set, &d) != VVS_OK) {
+    if (vvs_pts_write_file(a->output, &set, &d) != VVS_OK) {
         cli_diag(cmd, a->output, &d);
         return CLI_USAGE;
     }
-    if (a->truth && camfile_write_file(a->truth, &cam, -1.0, &d) != VVS_OK) {
+    if (a->truth && vvs_camfile_write_file(a->truth, &cam, -1.0, &d) != VVS_OK) {
         cli_diag(cmd, a->truth, &d);
         return CLI_USAGE;
     }
@@ -207,7 +207,7 @@ int cmd_synth(int argc, char **argv)
     const char *cmd = "synth";
     synth_args a;
     cli_table tab = CLI_TABLE(synth_options, NULL);
-    scene_opts o;
+    vvs_scene_opts o;
     vvs_point *storage;
     vvs_pose *poses;
     FILE *rep;

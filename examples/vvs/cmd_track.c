@@ -17,8 +17,8 @@
 
 #include "scene.h"
 #include "source.h"
-#include "targetspec.h"
-#include "track.h"
+#include "vvs/host/targetspec.h"
+#include "vvs/track.h"
 
 #define DEFAULT_TARGET "chessboard:9x6:0.025"
 #define DEFAULT_SYNTH_FRAMES 300
@@ -101,15 +101,15 @@ typedef struct track_run {
     vvs_source src;
     vvs_target t;
     vvs_camera cam;
-    track_opts to;
-    tracker tr;
+    vvs_track_opts to;
+    vvs_tracker tr;
     long max_frames, timeout_ms;
     vvs_real *work;
     vvs_point *pts, *tmp;
     vvs_vec2 *pred;
     int32_t fw, fh;
     stats st;
-    char spec[TARGETSPEC_MAX_LEN];
+    char spec[VVS_TARGETSPEC_MAX_LEN];
 } track_run;
 
 /* What one frame gave, beside the tracker's result. */
@@ -117,15 +117,15 @@ typedef struct frame_out {
     double lat, age, erot, etr;
 } frame_out;
 
-static void print_pose_json(json_writer *w, const vvs_pose *p)
+static void print_pose_json(vvs_json_writer *w, const vvs_pose *p)
 {
     vvs_real v[6];
     int k;
     vvs_pose_to_vec(p, v);
-    json_arr_begin_flat(w);
+    vvs_json_arr_begin_flat(w);
     for (k = 0; k < 6; k++)
-        json_num(w, (double)v[k]);
-    json_arr_end(w);
+        vvs_json_num(w, (double)v[k]);
+    vvs_json_arr_end(w);
 }
 
 /* The camera: --camera / --intrinsics, or the synthetic truth. */
@@ -134,12 +134,12 @@ static int pick_camera(track_run *r)
     if (r->a.camera || r->a.intr)
         return cli_load_camera(r->cmd, r->a.camera, r->a.intr, &r->cam);
     if (r->sc.kind == VVS_SOURCE_SYNTHETIC) {
-        scene_opts so;
+        vvs_scene_opts so;
         memset(&so, 0, sizeof so);
         so.model = VVS_MODEL_BROWN;
         so.width = r->sc.c.width > 0 ? r->sc.c.width : 640;
         so.height = r->sc.c.height > 0 ? r->sc.c.height : 480;
-        scene_truth_camera(&so, &r->cam);
+        vvs_scene_truth_camera(&so, &r->cam);
         return 0;
     }
     cli_error(r->cmd, "--camera FILE (or --intrinsics) is required with a camera or images");
@@ -242,7 +242,7 @@ static int alloc_buffers(track_run *r)
 static int fit_frame(track_run *r, const vvs_image *img)
 {
     vvs_err e = VVS_OK;
-    size_t wl = TRACK_WORK_LEN(img->width, r->t.rows, r->t.cols);
+    size_t wl = VVS_TRACK_WORK_LEN(img->width, r->t.rows, r->t.cols);
     vvs_real *nw = realloc(r->work, wl * sizeof *r->work);
     if (!nw) {
         cli_error(r->cmd, "out of memory");
@@ -252,12 +252,12 @@ static int fit_frame(track_run *r, const vvs_image *img)
     r->fw = img->width;
     r->fh = img->height;
     if (r->st.frames == 0) {
-        e = tracker_init(&r->tr, &r->t, &r->cam, &r->to, r->work, wl, r->pts, r->tmp, r->pred,
+        e = vvs_tracker_init(&r->tr, &r->t, &r->cam, &r->to, r->work, wl, r->pts, r->tmp, r->pred,
                          r->t.rows * r->t.cols);
     } else {
         r->tr.work = r->work;
         r->tr.work_len = wl;
-        tracker_reset(&r->tr);
+        vvs_tracker_reset(&r->tr);
     }
     if (e != VVS_OK) {
         cli_error(r->cmd, "cannot set up the tracker: %s", vvs_strerror(e));
@@ -271,7 +271,7 @@ static int fit_frame(track_run *r, const vvs_image *img)
 }
 
 /* Add frame f's outcome to the statistics; o receives its numbers. */
-static void account(track_run *r, const vvs_source_frame *f, const track_result *tres,
+static void account(track_run *r, const vvs_source_frame *f, const vvs_track_result *tres,
                     frame_out *o)
 {
     stats *st = &r->st;
@@ -291,11 +291,11 @@ static void account(track_run *r, const vvs_source_frame *f, const track_result 
         if (o->age > st->age_max)
             st->age_max = o->age;
     }
-    if (tres->state == TRACK_LOST) {
+    if (tres->state == VVS_TRACK_LOST) {
         st->lost++;
         return;
     }
-    if (tres->state == TRACK_TRACKED)
+    if (tres->state == VVS_TRACK_TRACKED)
         st->tracked++;
     else
         st->detected++;
@@ -319,67 +319,67 @@ static void account(track_run *r, const vvs_source_frame *f, const track_result 
 }
 
 /* One JSON object for the frame.  0, or -1 when writing failed. */
-static int print_frame_json(const vvs_source_frame *f, const track_result *t, const frame_out *o)
+static int print_frame_json(const vvs_source_frame *f, const vvs_track_result *t, const frame_out *o)
 {
-    int lost = t->state == TRACK_LOST;
-    json_writer w;
-    json_init(&w, stdout, 0);
-    json_obj_begin(&w);
-    json_key(&w, "seq");
-    json_int(&w, (long)f->sequence);
-    json_key(&w, "t");
-    json_num(&w, (double)f->timestamp_ns * 1e-9);
+    int lost = t->state == VVS_TRACK_LOST;
+    vvs_json_writer w;
+    vvs_json_init(&w, stdout, 0);
+    vvs_json_obj_begin(&w);
+    vvs_json_key(&w, "seq");
+    vvs_json_int(&w, (long)f->sequence);
+    vvs_json_key(&w, "t");
+    vvs_json_num(&w, (double)f->timestamp_ns * 1e-9);
     if (f->path) {
-        json_key(&w, "file");
-        json_str(&w, f->path);
+        vvs_json_key(&w, "file");
+        vvs_json_str(&w, f->path);
     }
-    json_key(&w, "state");
-    json_str(&w, track_state_name(t->state));
-    json_key(&w, "status");
-    json_str(&w, cli_status_name(t->status));
-    json_key(&w, "pose");
+    vvs_json_key(&w, "state");
+    vvs_json_str(&w, vvs_track_state_name(t->state));
+    vvs_json_key(&w, "status");
+    vvs_json_str(&w, cli_status_name(t->status));
+    vvs_json_key(&w, "pose");
     if (!lost)
         print_pose_json(&w, &t->pose);
     else
-        json_null(&w);
-    json_key(&w, "rms_px");
-    json_num(&w, !lost ? (double)t->err.rms_px : (double)NAN);
-    json_key(&w, "max_px");
-    json_num(&w, !lost ? (double)t->err.max_px : (double)NAN);
-    json_key(&w, "iterations");
-    json_int(&w, (long)t->iterations);
-    json_key(&w, "termination");
-    json_str(&w, cli_term_name(t->termination));
-    json_key(&w, "windowed");
-    json_bool(&w, t->windowed);
-    json_key(&w, "latency_ms");
-    json_num(&w, o->lat);
-    json_key(&w, "capture_ms");
-    json_num(&w, f->acquire_ms);
+        vvs_json_null(&w);
+    vvs_json_key(&w, "rms_px");
+    vvs_json_num(&w, !lost ? (double)t->err.rms_px : (double)NAN);
+    vvs_json_key(&w, "max_px");
+    vvs_json_num(&w, !lost ? (double)t->err.max_px : (double)NAN);
+    vvs_json_key(&w, "iterations");
+    vvs_json_int(&w, (long)t->iterations);
+    vvs_json_key(&w, "termination");
+    vvs_json_str(&w, cli_term_name(t->termination));
+    vvs_json_key(&w, "windowed");
+    vvs_json_bool(&w, t->windowed);
+    vvs_json_key(&w, "latency_ms");
+    vvs_json_num(&w, o->lat);
+    vvs_json_key(&w, "capture_ms");
+    vvs_json_num(&w, f->acquire_ms);
     if (o->age >= 0.0) {
-        json_key(&w, "age_ms");
-        json_num(&w, o->age);
+        vvs_json_key(&w, "age_ms");
+        vvs_json_num(&w, o->age);
     }
     if (f->has_truth) {
-        json_key(&w, "truth");
+        vvs_json_key(&w, "truth");
         print_pose_json(&w, &f->truth);
-        json_key(&w, "err_rot_deg");
-        json_num(&w, o->erot >= 0.0 ? o->erot : (double)NAN);
-        json_key(&w, "err_trans_mm");
-        json_num(&w, o->etr >= 0.0 ? o->etr : (double)NAN);
+        vvs_json_key(&w, "err_rot_deg");
+        vvs_json_num(&w, o->erot >= 0.0 ? o->erot : (double)NAN);
+        vvs_json_key(&w, "err_trans_mm");
+        vvs_json_num(&w, o->etr >= 0.0 ? o->etr : (double)NAN);
     }
-    json_obj_end(&w);
-    return json_end(&w) == VVS_OK ? 0 : -1;
+    vvs_json_obj_end(&w);
+    return vvs_json_end(&w) == VVS_OK ? 0 : -1;
 }
 
 /* The frame's line of the report. */
-static void print_frame_text(const vvs_source_frame *f, const track_result *t,
+static void print_frame_text(const vvs_source_frame *f, const vvs_track_result *t,
                              const frame_out *o)
 {
     vvs_real v[6];
     printf("%6lu %9.3f %-8s", (unsigned long)f->sequence, (double)f->timestamp_ns * 1e-9,
-           track_state_name(t->state));
-    if (t->state == TRACK_LOST) {
+           vvs_track_state_name(t->state));
+    if (t->state == VVS_TRACK_LOST) {
         printf(" %8s %4s %8.2f  %s", "-", "-", o->lat,
                t->status == VVS_ERR_NOT_FOUND ? "target not found" : vvs_strerror(t->status));
     } else {
@@ -398,11 +398,11 @@ static void print_frame_text(const vvs_source_frame *f, const track_result *t,
 /* Track frame f and print it.  0, or -1 (message printed). */
 static int track_frame(track_run *r, vvs_source_frame *f)
 {
-    track_result tres;
+    vvs_track_result tres;
     frame_out o;
     if (f->image.width > r->fw && fit_frame(r, &f->image) != 0)
         return -1;
-    tracker_step(&r->tr, &f->image, SIZE_MAX, &tres);
+    vvs_tracker_step(&r->tr, &f->image, SIZE_MAX, &tres);
     account(r, f, &tres, &o);
     if (r->a.json) {
         if (print_frame_json(f, &tres, &o) != 0) {
@@ -421,7 +421,7 @@ static int run_loop(track_run *r)
     int32_t consecutive_timeouts = 0;
     while (!g_stop && (r->max_frames < 0 || r->st.frames < r->max_frames)) {
         vvs_source_frame f;
-        diag d;
+        vvs_diag d;
         int rc;
         vvs_err e = vvs_source_next(&r->src, (int32_t)r->timeout_ms, &f, &d);
         if (e == VVS_ERR_NOT_FOUND && r->sc.kind == VVS_SOURCE_FILES)
@@ -451,16 +451,16 @@ static int run_loop(track_run *r)
     return 0;
 }
 
-static void json_stat(json_writer *w, const char *key, double v)
+static void json_stat(vvs_json_writer *w, const char *key, double v)
 {
-    json_key(w, key);
-    json_num(w, v);
+    vvs_json_key(w, key);
+    vvs_json_num(w, v);
 }
 
-static void json_count(json_writer *w, const char *key, long v)
+static void json_count(vvs_json_writer *w, const char *key, long v)
 {
-    json_key(w, key);
-    json_int(w, v);
+    vvs_json_key(w, key);
+    vvs_json_int(w, v);
 }
 
 /* The summary object.  0, or -1 when writing failed. */
@@ -469,20 +469,20 @@ static int print_summary_json(const track_run *r, double wall)
     const stats *st = &r->st;
     long posed = st->detected + st->tracked;
     double mlat = st->frames ? st->lat_sum / (double)st->frames : 0.0;
-    json_writer w;
-    json_init(&w, stdout, 0);
-    json_obj_begin(&w);
-    json_key(&w, "summary");
-    json_obj_begin(&w);
-    json_key(&w, "target");
-    json_str(&w, r->spec);
-    json_key(&w, "source");
-    json_str(&w, r->src.desc);
-    json_key(&w, "image_size");
-    json_arr_begin_flat(&w);
-    json_int(&w, (long)r->fw);
-    json_int(&w, (long)r->fh);
-    json_arr_end(&w);
+    vvs_json_writer w;
+    vvs_json_init(&w, stdout, 0);
+    vvs_json_obj_begin(&w);
+    vvs_json_key(&w, "summary");
+    vvs_json_obj_begin(&w);
+    vvs_json_key(&w, "target");
+    vvs_json_str(&w, r->spec);
+    vvs_json_key(&w, "source");
+    vvs_json_str(&w, r->src.desc);
+    vvs_json_key(&w, "image_size");
+    vvs_json_arr_begin_flat(&w);
+    vvs_json_int(&w, (long)r->fw);
+    vvs_json_int(&w, (long)r->fh);
+    vvs_json_arr_end(&w);
     json_count(&w, "frames", st->frames);
     json_count(&w, "detected", st->detected);
     json_count(&w, "tracked", st->tracked);
@@ -506,9 +506,9 @@ static int print_summary_json(const track_run *r, double wall)
         json_stat(&w, "err_trans_mm_mean", st->tr_sum / (double)st->with_truth);
         json_stat(&w, "err_trans_mm_max", st->tr_max);
     }
-    json_obj_end(&w);
-    json_obj_end(&w);
-    return json_end(&w) == VVS_OK ? 0 : -1;
+    vvs_json_obj_end(&w);
+    vvs_json_obj_end(&w);
+    return vvs_json_end(&w) == VVS_OK ? 0 : -1;
 }
 
 static void print_summary_text(const track_run *r, double wall)
@@ -560,7 +560,7 @@ static int run(track_run *r)
         return CLI_USAGE;
     if (alloc_buffers(r) != 0)
         return CLI_USAGE;
-    targetspec_format(&r->t, r->spec, sizeof r->spec);
+    vvs_targetspec_format(&r->t, r->spec, sizeof r->spec);
     if (!r->a.json && !r->a.quiet)
         print_header(r);
     g_stop = 0;

@@ -105,198 +105,198 @@ void cli_print_human(FILE *f, const cli_result *r)
 
 /* --- JSON -------------------------------------------------------------- */
 
-static void num_arr(json_writer *w, const vvs_real *v, int n)
+static void num_arr(vvs_json_writer *w, const vvs_real *v, int n)
 {
     int i;
-    json_arr_begin_flat(w);
+    vvs_json_arr_begin_flat(w);
     for (i = 0; i < n; i++)
-        json_num(w, (double)v[i]);
-    json_arr_end(w);
+        vvs_json_num(w, (double)v[i]);
+    vvs_json_arr_end(w);
 }
 
-static void stats_keys(json_writer *w, const vvs_err_stats *s)
+static void stats_keys(vvs_json_writer *w, const vvs_err_stats *s)
 {
-    json_key(w, "rms_px");
-    json_num(w, (double)s->rms_px);
-    json_key(w, "mean_px");
-    json_num(w, (double)s->mean_px);
-    json_key(w, "max_px");
-    json_num(w, (double)s->max_px);
-    json_key(w, "std_px");
-    json_num(w, (double)s->std_px);
+    vvs_json_key(w, "rms_px");
+    vvs_json_num(w, (double)s->rms_px);
+    vvs_json_key(w, "mean_px");
+    vvs_json_num(w, (double)s->mean_px);
+    vvs_json_key(w, "max_px");
+    vvs_json_num(w, (double)s->max_px);
+    vvs_json_key(w, "std_px");
+    vvs_json_num(w, (double)s->std_px);
 }
 
 /* {"name": value, ...} over parameters [from, to) of a camera. */
-static void param_obj(json_writer *w, vvs_model model, const vvs_real *p, int32_t from, int32_t to)
+static void param_obj(vvs_json_writer *w, vvs_model model, const vvs_real *p, int32_t from, int32_t to)
 {
     int32_t i;
-    json_obj_begin(w);
+    vvs_json_obj_begin(w);
     for (i = from; i < to; i++) {
-        json_key(w, vvs_param_name(model, i));
-        json_num(w, (double)p[i]);
+        vvs_json_key(w, vvs_param_name(model, i));
+        vvs_json_num(w, (double)p[i]);
     }
-    json_obj_end(w);
+    vvs_json_obj_end(w);
 }
 
 /* model ... fixed: the camera and what was estimated. */
-static void json_camera(json_writer *w, const cli_result *r)
+static void json_camera(vvs_json_writer *w, const cli_result *r)
 {
     int32_t i, np = vvs_model_nparams(r->cam.model);
-    json_key(w, "model");
-    json_str(w, vvs_model_name(r->cam.model));
-    json_key(w, "image_size");
+    vvs_json_key(w, "model");
+    vvs_json_str(w, vvs_model_name(r->cam.model));
+    vvs_json_key(w, "image_size");
     if (r->cam.width > 0) {
-        json_arr_begin_flat(w);
-        json_int(w, (long)r->cam.width);
-        json_int(w, (long)r->cam.height);
-        json_arr_end(w);
+        vvs_json_arr_begin_flat(w);
+        vvs_json_int(w, (long)r->cam.width);
+        vvs_json_int(w, (long)r->cam.height);
+        vvs_json_arr_end(w);
     } else {
-        json_null(w);
+        vvs_json_null(w);
     }
-    json_key(w, "intrinsics");
+    vvs_json_key(w, "intrinsics");
     param_obj(w, r->cam.model, r->cam.p, 0, 4);
-    json_key(w, "distortion");
+    vvs_json_key(w, "distortion");
     param_obj(w, r->cam.model, r->cam.p, 4, np);
-    json_key(w, "stddev");
+    vvs_json_key(w, "stddev");
     param_obj(w, r->cam.model, r->stddev_p, 0, r->estimated ? np : 0);
-    json_key(w, "fixed");
-    json_arr_begin_flat(w);
+    vvs_json_key(w, "fixed");
+    vvs_json_arr_begin_flat(w);
     for (i = 0; r->estimated && i < np; i++)
         if (is_fixed(r, i))
-            json_str(w, vvs_param_name(r->cam.model, i));
-    json_arr_end(w);
+            vvs_json_str(w, vvs_param_name(r->cam.model, i));
+    vvs_json_arr_end(w);
 }
 
 /* camera_source ... truth: where the data came from. */
-static void json_inputs(json_writer *w, const cli_result *r)
+static void json_inputs(vvs_json_writer *w, const cli_result *r)
 {
     if (r->camera_source) {
-        json_key(w, "camera_source");
-        json_str(w, r->camera_source);
+        vvs_json_key(w, "camera_source");
+        vvs_json_str(w, r->camera_source);
     }
     if (r->target) {
-        json_key(w, "target");
-        json_str(w, r->target);
+        vvs_json_key(w, "target");
+        vvs_json_str(w, r->target);
     }
     if (r->source) {
-        json_key(w, "source");
-        json_str(w, r->source);
-        json_key(w, "frames_seen");
-        json_int(w, (long)r->frames_seen);
+        vvs_json_key(w, "source");
+        vvs_json_str(w, r->source);
+        vvs_json_key(w, "frames_seen");
+        vvs_json_int(w, (long)r->frames_seen);
     }
     if (r->images) {
-        json_key(w, "images");
+        vvs_json_key(w, "images");
         cli_json_images(w, r->images, r->nimages);
     }
     if (r->estimated) {
-        json_key(w, "n_outliers");
-        json_int(w, (long)r->n_outliers);
-        json_key(w, "n_dropped");
-        json_int(w, (long)r->n_dropped);
+        vvs_json_key(w, "n_outliers");
+        vvs_json_int(w, (long)r->n_outliers);
+        vvs_json_key(w, "n_dropped");
+        vvs_json_int(w, (long)r->n_dropped);
     }
     if (r->truth) {
-        json_key(w, "truth");
-        json_obj_begin(w);
-        json_key(w, "model");
-        json_str(w, vvs_model_name(r->truth->model));
-        json_key(w, "intrinsics");
+        vvs_json_key(w, "truth");
+        vvs_json_obj_begin(w);
+        vvs_json_key(w, "model");
+        vvs_json_str(w, vvs_model_name(r->truth->model));
+        vvs_json_key(w, "intrinsics");
         param_obj(w, r->truth->model, r->truth->p, 0, 4);
-        json_key(w, "distortion");
+        vvs_json_key(w, "distortion");
         param_obj(w, r->truth->model, r->truth->p, 4, vvs_model_nparams(r->truth->model));
-        json_obj_end(w);
+        vvs_json_obj_end(w);
     }
 }
 
 /* One element of "views". */
-static void json_view(json_writer *w, const cli_result *r, const cli_view_result *v)
+static void json_view(vvs_json_writer *w, const cli_result *r, const cli_view_result *v)
 {
-    json_obj_begin(w);
-    json_key(w, "name");
-    json_str(w, v->name);
+    vvs_json_obj_begin(w);
+    vvs_json_key(w, "name");
+    vvs_json_str(w, v->name);
     if (v->method) {
-        json_key(w, "status");
-        json_str(w, cli_status_name(v->status));
-        json_key(w, "method");
-        json_str(w, v->method);
-        json_key(w, "iterations");
-        json_int(w, (long)v->iterations);
-        json_key(w, "termination");
-        json_str(w, cli_term_name(v->termination));
+        vvs_json_key(w, "status");
+        vvs_json_str(w, cli_status_name(v->status));
+        vvs_json_key(w, "method");
+        vvs_json_str(w, v->method);
+        vvs_json_key(w, "iterations");
+        vvs_json_int(w, (long)v->iterations);
+        vvs_json_key(w, "termination");
+        vvs_json_str(w, cli_term_name(v->termination));
         if (v->ambiguity >= VVS_R(0.0)) {
-            json_key(w, "ambiguity");
-            json_num(w, (double)v->ambiguity);
+            vvs_json_key(w, "ambiguity");
+            vvs_json_num(w, (double)v->ambiguity);
         }
     }
-    json_key(w, "n_points");
-    json_int(w, (long)v->err.n);
-    json_key(w, "pose");
+    vvs_json_key(w, "n_points");
+    vvs_json_int(w, (long)v->err.n);
+    vvs_json_key(w, "pose");
     if (v->has_pose)
         num_arr(w, v->pose, 6);
     else
-        json_null(w);
-    json_key(w, "rms_px");
-    json_num(w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
-    json_key(w, "max_px");
-    json_num(w, v->has_pose ? (double)v->err.max_px : (double)NAN);
-    json_key(w, "stddev_pose");
+        vvs_json_null(w);
+    vvs_json_key(w, "rms_px");
+    vvs_json_num(w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
+    vvs_json_key(w, "max_px");
+    vvs_json_num(w, v->has_pose ? (double)v->err.max_px : (double)NAN);
+    vvs_json_key(w, "stddev_pose");
     if (v->has_pose)
         num_arr(w, v->stddev_pose, 6);
     else
-        json_null(w);
+        vvs_json_null(w);
     if (r->estimated) {
-        json_key(w, "outlier");
-        json_bool(w, v->outlier);
-        json_key(w, "dropped");
-        json_bool(w, v->dropped);
+        vvs_json_key(w, "outlier");
+        vvs_json_bool(w, v->outlier);
+        vvs_json_key(w, "dropped");
+        vvs_json_bool(w, v->dropped);
     }
     if (v->has_truth) {
-        json_key(w, "truth_err_rot_deg");
-        json_num(w, (double)v->truth_rot_deg);
-        json_key(w, "truth_err_trans_mm");
-        json_num(w, (double)v->truth_trans_mm);
+        vvs_json_key(w, "truth_err_rot_deg");
+        vvs_json_num(w, (double)v->truth_rot_deg);
+        vvs_json_key(w, "truth_err_trans_mm");
+        vvs_json_num(w, (double)v->truth_trans_mm);
     }
-    json_obj_end(w);
+    vvs_json_obj_end(w);
 }
 
 int cli_print_json(FILE *f, const cli_result *r)
 {
-    json_writer w;
+    vvs_json_writer w;
     int32_t i;
 
-    json_init(&w, f, 1);
-    json_obj_begin(&w);
-    json_key(&w, "command");
-    json_str(&w, r->command);
-    json_key(&w, "status");
-    json_str(&w, cli_status_name(r->status));
+    vvs_json_init(&w, f, 1);
+    vvs_json_obj_begin(&w);
+    vvs_json_key(&w, "command");
+    vvs_json_str(&w, r->command);
+    vvs_json_key(&w, "status");
+    vvs_json_str(&w, cli_status_name(r->status));
     if (r->status != VVS_OK) {
-        json_key(&w, "error");
-        json_str(&w, r->error ? r->error : vvs_strerror(r->status));
+        vvs_json_key(&w, "error");
+        vvs_json_str(&w, r->error ? r->error : vvs_strerror(r->status));
     }
     json_camera(&w, r);
-    json_key(&w, "n_points");
-    json_int(&w, (long)r->n_points);
+    vvs_json_key(&w, "n_points");
+    vvs_json_int(&w, (long)r->n_points);
     stats_keys(&w, &r->err);
-    json_key(&w, "sigma_px");
-    json_num(&w, (double)r->sigma_px);
+    vvs_json_key(&w, "sigma_px");
+    vvs_json_num(&w, (double)r->sigma_px);
     if (r->estimated) {
-        json_key(&w, "initial_mean_px");
-        json_num(&w, (double)r->initial_mean_px);
+        vvs_json_key(&w, "initial_mean_px");
+        vvs_json_num(&w, (double)r->initial_mean_px);
     }
-    json_key(&w, "iterations");
-    json_int(&w, (long)r->iterations);
-    json_key(&w, "termination");
-    json_str(&w, cli_term_name(r->termination));
-    json_key(&w, "cond");
-    json_num(&w, (double)r->cond);
+    vvs_json_key(&w, "iterations");
+    vvs_json_int(&w, (long)r->iterations);
+    vvs_json_key(&w, "termination");
+    vvs_json_str(&w, cli_term_name(r->termination));
+    vvs_json_key(&w, "cond");
+    vvs_json_num(&w, (double)r->cond);
     json_inputs(&w, r);
-    json_key(&w, "output");
-    json_str(&w, r->output);
-    json_key(&w, "views");
-    json_arr_begin(&w);
+    vvs_json_key(&w, "output");
+    vvs_json_str(&w, r->output);
+    vvs_json_key(&w, "views");
+    vvs_json_arr_begin(&w);
     for (i = 0; i < r->nviews; i++)
         json_view(&w, r, &r->views[i]);
-    json_arr_end(&w);
-    json_obj_end(&w);
-    return json_end(&w) == VVS_OK ? 0 : -1;
+    vvs_json_arr_end(&w);
+    vvs_json_obj_end(&w);
+    return vvs_json_end(&w) == VVS_OK ? 0 : -1;
 }

@@ -152,7 +152,7 @@ int src_open(const char *cmd, const src_config *c, vvs_source *s)
 {
     static const char *const scheme[] = {"synthetic:", "v4l2:", "libcamera:", "files:"};
     char uri[4096];
-    diag d;
+    vvs_diag d;
     vvs_err e;
     snprintf(uri, sizeof uri, "%s%s", scheme[c->kind], c->name ? c->name : "");
     e = vvs_source_open(s, uri, &c->c, &d);

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "track.h"
+#include "vvs/track.h"
 #include "vvs/views.h"
 
 /* The detector workspace, grown to the widest frame. */
@@ -21,7 +21,7 @@ static vvs_err fit(workspace *w, const vvs_target *t, int32_t width)
     size_t len;
     if (width <= w->width)
         return VVS_OK;
-    len = TRACK_WORK_LEN(width, t->rows, t->cols);
+    len = VVS_TRACK_WORK_LEN(width, t->rows, t->cols);
     nw = realloc(w->work, len * sizeof *nw);
     if (!nw)
         return VVS_ERR_CAPACITY;
@@ -33,22 +33,22 @@ static vvs_err fit(workspace *w, const vvs_target *t, int32_t width)
 
 /* Detect t in frame f; keep the view unless a near duplicate. */
 static vvs_err take_frame(const vvs_source_frame *f, const vvs_target *t, const vvs_collect_opts *o,
-                          workspace *w, vvs_point *pts, pts_set *out, vvs_pose *truth,
-                          vvs_collect_stats *st, diag *d)
+                          workspace *w, vvs_point *pts, vvs_pts_set *out, vvs_pose *truth,
+                          vvs_collect_stats *st, vvs_diag *d)
 {
     int32_t n = t->rows * t->cols, is_new;
-    track_detect_info info;
+    vvs_detect_info info;
     char name[32];
     vvs_err e = fit(w, t, f->image.width);
     if (e != VVS_OK) {
-        diag_set(d, 0, "out of memory");
+        vvs_diag_set(d, 0, "out of memory");
         return e;
     }
     if (st->frames == 1) {
         out->width = f->image.width;
         out->height = f->image.height;
     }
-    if (track_detect(&f->image, SIZE_MAX, t, NULL, w->work, w->len, pts, n, &info) != VVS_OK) {
+    if (vvs_detect_target(&f->image, SIZE_MAX, t, NULL, w->work, w->len, pts, n, &info) != VVS_OK) {
         st->not_found++;
         return VVS_OK;
     }
@@ -60,7 +60,7 @@ static vvs_err take_frame(const vvs_source_frame *f, const vvs_target *t, const 
         return VVS_OK;
     }
     snprintf(name, sizeof name, "frame%06lu", (unsigned long)f->sequence);
-    e = pts_add_view(out, name, NULL, pts, n, d);
+    e = vvs_pts_add_view(out, name, NULL, pts, n, d);
     if (e != VVS_OK)
         return e;
     if (truth && f->has_truth)
@@ -71,7 +71,7 @@ static vvs_err take_frame(const vvs_source_frame *f, const vvs_target *t, const 
 }
 
 vvs_err vvs_collect_views(vvs_source *src, const vvs_target *t, const vvs_collect_opts *o,
-                          pts_set *out, vvs_pose *truth, vvs_collect_stats *st, diag *d)
+                          vvs_pts_set *out, vvs_pose *truth, vvs_collect_stats *st, vvs_diag *d)
 {
     long max_frames = o && o->max_frames > 0 ? o->max_frames : 50L * (o ? o->nviews : 0);
     int32_t timeout_ms = o && o->timeout_ms > 0 ? o->timeout_ms : 2000;
@@ -79,14 +79,14 @@ vvs_err vvs_collect_views(vvs_source *src, const vvs_target *t, const vvs_collec
     workspace w = {NULL, 0, 0};
     vvs_point *pts;
     vvs_err e = VVS_OK;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!src || !t || !o || !out || !st || o->nviews < 1 || t->rows < 1 || t->cols < 1 ||
         out->nviews != 0)
         return VVS_ERR_INVALID;
     memset(st, 0, sizeof *st);
     pts = malloc((size_t)(t->rows * t->cols) * sizeof *pts);
     if (!pts) {
-        diag_set(d, 0, "out of memory");
+        vvs_diag_set(d, 0, "out of memory");
         return VVS_ERR_CAPACITY;
     }
     while (e == VVS_OK && out->nviews < o->nviews && st->frames < max_frames) {
@@ -95,14 +95,14 @@ vvs_err vvs_collect_views(vvs_source *src, const vvs_target *t, const vvs_collec
         if (e == VVS_ERR_TIMEOUT || e == VVS_ERR_AGAIN) {
             e = VVS_OK;
             if (++st->timeouts >= max_timeouts) {
-                diag_set(d, 0, "no frame for %d x %ld ms: giving up", (int)max_timeouts,
+                vvs_diag_set(d, 0, "no frame for %d x %ld ms: giving up", (int)max_timeouts,
                          (long)timeout_ms);
                 e = VVS_ERR_TIMEOUT;
             }
             continue;
         }
         if (e != VVS_OK) {
-            diag_set(d, 0, "frame source: %s", vvs_strerror(e));
+            vvs_diag_set(d, 0, "frame source: %s", vvs_strerror(e));
             break;
         }
         st->frames++;

@@ -33,28 +33,28 @@ vvs_err vvs_file_list_add(vvs_file_list *l, const char *path)
     return VVS_OK;
 }
 
-vvs_err vvs_file_list_glob(vvs_file_list *l, const char *pattern, diag *d)
+vvs_err vvs_file_list_glob(vvs_file_list *l, const char *pattern, vvs_diag *d)
 {
     glob_t g;
     size_t k;
     int32_t n0;
     int r;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!l || !pattern)
         return VVS_ERR_INVALID;
     r = glob(pattern, 0, NULL, &g);
     if (r == GLOB_NOMATCH) {
-        diag_set(d, 0, "no file matches '%s'", pattern);
+        vvs_diag_set(d, 0, "no file matches '%s'", pattern);
         return VVS_ERR_NOT_FOUND;
     }
     if (r != 0) {
-        diag_set(d, 0, "cannot expand '%s'", pattern);
+        vvs_diag_set(d, 0, "cannot expand '%s'", pattern);
         return VVS_ERR_IO;
     }
     n0 = l->n;
     if (reserve(l, g.gl_pathc) != VVS_OK) {
         globfree(&g);
-        diag_set(d, 0, "out of memory");
+        vvs_diag_set(d, 0, "out of memory");
         return VVS_ERR_CAPACITY;
     }
     for (k = 0; k < g.gl_pathc; k++) {
@@ -62,7 +62,7 @@ vvs_err vvs_file_list_glob(vvs_file_list *l, const char *pattern, diag *d)
             while (l->n > n0)
                 free(l->paths[--l->n]);
             globfree(&g);
-            diag_set(d, 0, "out of memory");
+            vvs_diag_set(d, 0, "out of memory");
             return VVS_ERR_CAPACITY;
         }
     }

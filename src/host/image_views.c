@@ -6,12 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "vvs/host/imgfile.h"
 #include "vvs/host/source.h"
 
 /* The view name of a path: its base name with anything that is not a
  * printable non-space character replaced, made unique in s. */
-static void view_name(const pts_set *s, const char *path, char *name)
+static void view_name(const vvs_pts_set *s, const char *path, char *name)
 {
     const char *base = strrchr(path, '/');
     const char *src;
@@ -21,23 +21,23 @@ static void view_name(const pts_set *s, const char *path, char *name)
     for (pass = 0; pass < 2; pass++) {
         src = pass == 0 ? base : path;
         n = strlen(src);
-        if (n > PTS_NAME_MAX - 1)
-            src += n - (PTS_NAME_MAX - 1); /* keep the end: it tells files apart */
-        for (k = 0; src[k] && k < PTS_NAME_MAX - 1; k++)
+        if (n > VVS_PTS_NAME_MAX - 1)
+            src += n - (VVS_PTS_NAME_MAX - 1); /* keep the end: it tells files apart */
+        for (k = 0; src[k] && k < VVS_PTS_NAME_MAX - 1; k++)
             name[k] = (src[k] > ' ' && src[k] < 127) ? src[k] : '_';
         name[k] = '\0';
         if (k == 0)
             memcpy(name, "image", 6);
-        if (!pts_find(s, name))
+        if (!vvs_pts_find(s, name))
             return;
     }
     for (u = 2;; u++) {
         char tail[16];
         size_t tl = (size_t)snprintf(tail, sizeof tail, "~%d", u), keep = strlen(name);
-        if (keep + tl > PTS_NAME_MAX - 1)
-            keep = PTS_NAME_MAX - 1 - tl;
+        if (keep + tl > VVS_PTS_NAME_MAX - 1)
+            keep = VVS_PTS_NAME_MAX - 1 - tl;
         memcpy(name + keep, tail, tl + 1);
-        if (!pts_find(s, name))
+        if (!vvs_pts_find(s, name))
             return;
     }
 }
@@ -71,49 +71,49 @@ typedef struct workspace {
 } workspace;
 
 /* Image i: read, check its size, detect, add its view. */
-static vvs_err one_image(const vvs_target *t, char *const *paths, int32_t i, pts_set *out,
-                         workspace *w, vvs_image_view_result *r, diag *d)
+static vvs_err one_image(const vvs_target *t, char *const *paths, int32_t i, vvs_pts_set *out,
+                         workspace *w, vvs_image_view_result *r, vvs_diag *d)
 {
     int32_t npts = t->rows * t->cols;
     const char *path = paths[i];
-    image_grey img;
+    vvs_grey_image img;
     vvs_image view;
     double t0;
-    vvs_err e = image_read(path, &img, d);
+    vvs_err e = vvs_imgfile_read(path, &img, d);
     if (e != VVS_OK)
         return e;
     if (i == 0) {
         out->width = img.width;
         out->height = img.height;
     } else if (img.width != out->width || img.height != out->height) {
-        diag_set(d, 0, "%dx%d pixels, but %s is %dx%d: all images must have one size",
+        vvs_diag_set(d, 0, "%dx%d pixels, but %s is %dx%d: all images must have one size",
                  (int)img.width, (int)img.height, paths[0], (int)out->width, (int)out->height);
-        image_free(&img);
+        vvs_grey_image_free(&img);
         return VVS_ERR_UNSUPPORTED;
     }
     if (img.width > w->width) {
-        size_t len = TRACK_WORK_LEN(img.width, t->rows, t->cols);
+        size_t len = VVS_TRACK_WORK_LEN(img.width, t->rows, t->cols);
         vvs_real *nw = realloc(w->work, len * sizeof *nw);
         if (!nw) {
-            image_free(&img);
-            diag_set(d, 0, "out of memory");
+            vvs_grey_image_free(&img);
+            vvs_diag_set(d, 0, "out of memory");
             return VVS_ERR_CAPACITY;
         }
         w->work = nw;
         w->len = len;
         w->width = img.width;
     }
-    view = image_view(&img);
+    view = vvs_grey_image_view(&img);
     view_name(out, path, r->name);
     t0 = vvs_source_now_ms();
-    r->status = track_detect(&view, (size_t)img.width * (size_t)img.height, t, NULL, w->work,
+    r->status = vvs_detect_target(&view, (size_t)img.width * (size_t)img.height, t, NULL, w->work,
                              w->len, w->pts, npts, &r->info);
     r->ms = vvs_source_now_ms() - t0;
-    image_free(&img);
+    vvs_grey_image_free(&img);
     describe(t, r);
     if (r->status != VVS_OK)
         return VVS_OK;
-    e = pts_add_view(out, r->name, NULL, w->pts, npts, d);
+    e = vvs_pts_add_view(out, r->name, NULL, w->pts, npts, d);
     if (e != VVS_OK)
         return e;
     r->view = out->nviews - 1;
@@ -121,27 +121,27 @@ static vvs_err one_image(const vvs_target *t, char *const *paths, int32_t i, pts
     return VVS_OK;
 }
 
-vvs_err vvs_image_views_detect(const vvs_target *t, char *const *paths, int32_t n, pts_set *out,
-                               vvs_image_view_result *res, int32_t *failed, diag *d)
+vvs_err vvs_image_views_detect(const vvs_target *t, char *const *paths, int32_t n, vvs_pts_set *out,
+                               vvs_image_view_result *res, int32_t *failed, vvs_diag *d)
 {
     workspace w = {NULL, 0, 0, NULL};
     vvs_err e = VVS_OK;
     int32_t i;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (failed)
         *failed = -1;
     if (!t || !paths || !out || !res || t->rows < 1 || t->cols < 1 || n < 1) {
-        diag_set(d, 0, "no images given");
+        vvs_diag_set(d, 0, "no images given");
         return VVS_ERR_INVALID;
     }
     if (n > VVS_MAX_VIEWS) {
-        diag_set(d, 0, "%d images: more than this build's VVS_MAX_VIEWS (%d)", (int)n,
+        vvs_diag_set(d, 0, "%d images: more than this build's VVS_MAX_VIEWS (%d)", (int)n,
                  VVS_MAX_VIEWS);
         return VVS_ERR_CAPACITY;
     }
     w.pts = malloc((size_t)(t->rows * t->cols) * sizeof *w.pts);
     if (!w.pts) {
-        diag_set(d, 0, "out of memory");
+        vvs_diag_set(d, 0, "out of memory");
         return VVS_ERR_CAPACITY;
     }
     for (i = 0; i < n && e == VVS_OK; i++) {

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "numparse.h"
+#include "vvs/host/numparse.h"
 #ifdef VVS_WITH_LIBCAMERA
 #include <dlfcn.h>
 #include <unistd.h>
@@ -49,7 +49,7 @@ vvs_err vvs_source_parse_uri(const char *uri, vvs_source_kind *kind, const char 
 }
 
 /* One KEY=VALUE of a synthetic: URI into sy. */
-static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, diag *d)
+static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, vvs_diag *d)
 {
     const char *eq = memchr(p, '=', len);
     size_t kl = eq ? (size_t)(eq - p) : len, vl = eq ? len - kl - 1 : 0;
@@ -59,15 +59,15 @@ static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, diag
     int ok = eq != NULL;
 #define KEY(s) (kl == sizeof(s) - 1 && memcmp(p, s, kl) == 0)
     if (ok && (KEY("seed") || KEY("supersample"))) {
-        ok = num_parse_int(v, vl, KEY("seed") ? 0 : 1, KEY("seed") ? 2147483647L : 16, &n) ==
-             NUM_OK;
+        ok = vvs_num_parse_int(v, vl, KEY("seed") ? 0 : 1, KEY("seed") ? 2147483647L : 16, &n) ==
+             VVS_NUM_OK;
         if (ok && KEY("seed"))
             sy->render.seed = (uint64_t)n;
         else if (ok)
             sy->render.supersample = (int32_t)n;
     } else if (ok && (KEY("noise") || KEY("blur") || KEY("speed") || KEY("distance") ||
                       KEY("tilt"))) {
-        ok = num_parse_double(v, vl, &x) == NUM_OK && x >= 0.0 &&
+        ok = vvs_num_parse_double(v, vl, &x) == VVS_NUM_OK && x >= 0.0 &&
              (!KEY("blur") || x * 3.0 <= (double)VVS_RENDER_MAX_BLUR_RADIUS);
         if (ok && KEY("noise"))
             sy->render.noise_sigma = (vvs_real)x;
@@ -84,14 +84,14 @@ static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, diag
     }
 #undef KEY
     if (!ok) {
-        diag_set(d, 0, "synthetic: bad parameter '%.*s' (noise, blur, seed, speed, supersample, "
+        vvs_diag_set(d, 0, "synthetic: bad parameter '%.*s' (noise, blur, seed, speed, supersample, "
                        "distance, tilt = a number)", (int)len, p);
         return VVS_ERR_INVALID;
     }
     return VVS_OK;
 }
 
-static vvs_err synth_params(const char *arg, vvs_source_synth *sy, diag *d)
+static vvs_err synth_params(const char *arg, vvs_source_synth *sy, vvs_diag *d)
 {
     while (*arg) {
         const char *c = strchr(arg, ',');
@@ -118,17 +118,17 @@ static const char *hint_of(vvs_source_kind kind, vvs_err e)
 
 /* After the port's open: start it, note the size and the description. */
 static vvs_err finish_open(vvs_source *s, const char *what, const char *name, vvs_err e,
-                           const vvs_capture_format *got, diag *d)
+                           const vvs_capture_format *got, vvs_diag *d)
 {
     const char *nm = name ? name : "(default)";
     if (e != VVS_OK) {
-        diag_set(d, 0, "cannot open %s %s: %s%s", what, nm, vvs_strerror(e), hint_of(s->kind, e));
+        vvs_diag_set(d, 0, "cannot open %s %s: %s%s", what, nm, vvs_strerror(e), hint_of(s->kind, e));
         vvs_capture_close(&s->cap);
         return e;
     }
     e = vvs_capture_start(&s->cap);
     if (e != VVS_OK) {
-        diag_set(d, 0, "cannot start %s %s: %s", what, nm, vvs_strerror(e));
+        vvs_diag_set(d, 0, "cannot start %s %s: %s", what, nm, vvs_strerror(e));
         vvs_capture_close(&s->cap);
         return e;
     }
@@ -146,7 +146,7 @@ static vvs_err finish_open(vvs_source *s, const char *what, const char *name, vv
 }
 
 static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_config *c,
-                              vvs_capture_format *want, diag *d)
+                              vvs_capture_format *want, vvs_diag *d)
 {
     vvs_capture_format got;
     vvs_source_synth sy = c->synth;
@@ -156,7 +156,7 @@ static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_c
     if (e != VVS_OK)
         return e;
     if (w < 1 || h < 1) {
-        diag_set(d, 0, "synthetic: the camera has no image size");
+        vvs_diag_set(d, 0, "synthetic: the camera has no image size");
         return VVS_ERR_INVALID;
     }
     len = VVS_FAKE_MEM_LEN(w, h, 1, 0, 2);
@@ -164,7 +164,7 @@ static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_c
     s->scene.work_len = VVS_RENDER_WORK_LEN(w);
     s->work = malloc(s->scene.work_len * sizeof *s->work);
     if (!s->mem || !s->work) {
-        diag_set(d, 0, "out of memory");
+        vvs_diag_set(d, 0, "out of memory");
         return VVS_ERR_CAPACITY;
     }
     s->scene.target = sy.target;
@@ -176,7 +176,7 @@ static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_c
     s->fake.config.mem_len = len;
     s->fake.config.width = w;
     s->fake.config.height = h;
-    s->fake.config.render = motion_render;
+    s->fake.config.render = vvs_motion_render;
     s->fake.config.render_user = &s->scene;
     s->cap = vvs_fake_capture(&s->fake);
     want->width = w;
@@ -192,7 +192,7 @@ static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_c
 }
 
 static vvs_err open_v4l2(vvs_source *s, const char *arg, const vvs_source_config *c,
-                         const vvs_capture_format *want, diag *d)
+                         const vvs_capture_format *want, vvs_diag *d)
 {
     vvs_capture_format got;
     const char *dev = arg[0] ? arg : "/dev/video0";
@@ -219,7 +219,7 @@ static vvs_err open_v4l2(vvs_source *s, const char *arg, const vvs_source_config
  * mk/tool.mk): libcamera's own libraries load only when a libcamera
  * camera is asked for.  Its ops table is a data symbol, so no function
  * pointer goes through dlsym's void *.  The module stays loaded. */
-static const vvs_capture_ops *load_libcamera(diag *d)
+static const vvs_capture_ops *load_libcamera(vvs_diag *d)
 {
     static void *module;
     char path[4096];
@@ -239,19 +239,19 @@ static const vvs_capture_ops *load_libcamera(diag *d)
     if (!module)
         module = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!module) {
-        diag_set(d, 0, "cannot load the libcamera port: %s (set VVS_LIBCAMERA_MODULE to the "
+        vvs_diag_set(d, 0, "cannot load the libcamera port: %s (set VVS_LIBCAMERA_MODULE to the "
                        "module's path)", dlerror());
         return NULL;
     }
     ops = (const vvs_capture_ops *)dlsym(module, "vvs_libcamera_ops");
     if (!ops)
-        diag_set(d, 0, "%s: no vvs_libcamera_ops in it", path);
+        vvs_diag_set(d, 0, "%s: no vvs_libcamera_ops in it", path);
     return ops;
 }
 #endif
 
 static vvs_err open_libcamera(vvs_source *s, const char *arg, const vvs_capture_format *want,
-                              diag *d)
+                              vvs_diag *d)
 {
 #ifdef VVS_WITH_LIBCAMERA
     vvs_capture_format got;
@@ -268,12 +268,12 @@ static vvs_err open_libcamera(vvs_source *s, const char *arg, const vvs_capture_
     (void)s;
     (void)arg;
     (void)want;
-    diag_set(d, 0, "this build has no libcamera port (install libcamera-dev and rebuild)");
+    vvs_diag_set(d, 0, "this build has no libcamera port (install libcamera-dev and rebuild)");
     return VVS_ERR_UNSUPPORTED;
 #endif
 }
 
-static vvs_err open_files(vvs_source *s, const char *glob_s, diag *d)
+static vvs_err open_files(vvs_source *s, const char *glob_s, vvs_diag *d)
 {
     vvs_err e = vvs_file_list_glob(&s->files, glob_s, d);
     if (e != VVS_OK)
@@ -284,19 +284,19 @@ static vvs_err open_files(vvs_source *s, const char *glob_s, diag *d)
     return VVS_OK;
 }
 
-vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config *c, diag *d)
+vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config *c, vvs_diag *d)
 {
     static const vvs_source_config defaults;
     vvs_capture_format want;
     const char *arg;
     vvs_source_kind kind;
     vvs_err e;
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!s)
         return VVS_ERR_INVALID;
     memset(s, 0, sizeof *s);
     if (vvs_source_parse_uri(uri, &kind, &arg) != VVS_OK) {
-        diag_set(d, 0, "unknown frame source '%s' (v4l2:DEV, libcamera:[ID], files:GLOB, "
+        vvs_diag_set(d, 0, "unknown frame source '%s' (v4l2:DEV, libcamera:[ID], files:GLOB, "
                        "synthetic:)", uri ? uri : "(null)");
         return VVS_ERR_INVALID;
     }
@@ -321,39 +321,39 @@ vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config 
     return e;
 }
 
-static vvs_err next_file(vvs_source *s, vvs_source_frame *f, diag *d)
+static vvs_err next_file(vvs_source *s, vvs_source_frame *f, vvs_diag *d)
 {
     vvs_err e;
     if (s->next >= s->files.n)
         return VVS_ERR_NOT_FOUND;
     f->path = s->files.paths[s->next];
-    image_free(&s->img);
-    e = image_read(f->path, &s->img, d);
+    vvs_grey_image_free(&s->img);
+    e = vvs_imgfile_read(f->path, &s->img, d);
     if (e != VVS_OK)
         return e;
     if (s->next == 0) {
         s->width = s->img.width;
         s->height = s->img.height;
     } else if (s->img.width != s->width || s->img.height != s->height) {
-        diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)s->img.width,
+        vvs_diag_set(d, 0, "%dx%d pixels, but the first image is %dx%d", (int)s->img.width,
                  (int)s->img.height, (int)s->width, (int)s->height);
         return VVS_ERR_UNSUPPORTED;
     }
-    f->image = image_view(&s->img);
+    f->image = vvs_grey_image_view(&s->img);
     f->sequence = (uint32_t)s->next;
     f->timestamp_ns = (uint64_t)s->next * 1000000000u / 30u;
     s->next++;
     return VVS_OK;
 }
 
-vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, diag *d)
+vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, vvs_diag *d)
 {
     double t0 = vvs_source_now_ms();
     vvs_err e;
     if (!f)
         return VVS_ERR_INVALID;
     memset(f, 0, sizeof *f);
-    diag_clear(d);
+    vvs_diag_clear(d);
     if (!s || !s->open)
         return VVS_ERR_INVALID;
     if (s->kind == VVS_SOURCE_FILES) {
@@ -371,7 +371,7 @@ vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, 
         f->dropped = f->vf.dropped;
         if (s->kind == VVS_SOURCE_SYNTHETIC) {
             f->has_truth = 1;
-            motion_pose(&s->scene.motion, &s->scene.target, &s->scene.cam, f->sequence,
+            vvs_motion_pose(&s->scene.motion, &s->scene.target, &s->scene.cam, f->sequence,
                         &f->truth);
         }
     }
@@ -400,7 +400,7 @@ vvs_err vvs_source_close(vvs_source *s)
         vvs_capture_close(&s->cap);
     }
     vvs_file_list_free(&s->files);
-    image_free(&s->img);
+    vvs_grey_image_free(&s->img);
     free(s->mem);
     free(s->work);
     s->mem = NULL;

@@ -19,8 +19,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "image_io.h"
-#include "targetspec.h"
+#include "vvs/host/imgfile.h"
+#include "vvs/host/targetspec.h"
 #include "vvs/calib_start.h"
 #include "vvs/host/collect.h"
 #include "vvs/host/image_views.h"
@@ -33,15 +33,15 @@
 #define POSE_TOL_MM 2.0 /* pose from intrinsics, 0.5 grey-level noise */
 
 static vvs_source src; /* large: port contexts */
-static pts_set set;
+static vvs_pts_set set;
 static vvs_point storage[8 * NPTS];
 static char dir[512];
 
 static void synth_config(vvs_source_config *c)
 {
-    diag d;
+    vvs_diag d;
     memset(c, 0, sizeof *c);
-    assert_int_equal(targetspec_parse(TARGET, &c->synth.target, &d), VVS_OK);
+    assert_int_equal(vvs_targetspec_parse(TARGET, &c->synth.target, &d), VVS_OK);
     assert_int_equal(vvs_camera_init(&c->synth.cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0),
                                      VVS_R(600.0), VVS_R(320.0), VVS_R(240.0)),
                      VVS_OK);
@@ -72,7 +72,7 @@ static void test_uri_parse(void **state)
 
 static void test_bad_uri(void **state)
 {
-    diag d;
+    vvs_diag d;
     (void)state;
     assert_int_equal(vvs_source_open(&src, "camera:0", NULL, &d), VVS_ERR_INVALID);
     assert_non_null(strstr(d.msg, "unknown frame source"));
@@ -82,7 +82,7 @@ static void test_bad_uri(void **state)
 
 static void test_v4l2_missing(void **state)
 {
-    diag d;
+    vvs_diag d;
     vvs_source_frame f;
     (void)state;
     assert_int_not_equal(vvs_source_open(&src, "v4l2:/dev/vvs-no-such-node", NULL, &d), VVS_OK);
@@ -94,7 +94,7 @@ static void test_v4l2_missing(void **state)
 
 static void test_libcamera_no_module(void **state)
 {
-    diag d;
+    vvs_diag d;
     (void)state;
     /* no module next to the test program (and no camera): an error, never a crash */
     assert_int_not_equal(vvs_source_open(&src, "libcamera:", NULL, &d), VVS_OK);
@@ -106,7 +106,7 @@ static void test_synthetic(void **state)
 {
     vvs_source_config c;
     vvs_source_frame f;
-    diag d;
+    vvs_diag d;
     uint32_t k;
     (void)state;
     synth_config(&c);
@@ -130,7 +130,7 @@ static void test_synthetic(void **state)
 static void test_synthetic_params(void **state)
 {
     vvs_source_config c;
-    diag d;
+    vvs_diag d;
     (void)state;
     synth_config(&c);
     assert_int_equal(vvs_source_open(&src, "synthetic:noise=0,blur=0.5,seed=7,speed=2", &c, &d),
@@ -153,7 +153,7 @@ static void write_frames(void)
 {
     vvs_source_config c;
     vvs_source_frame f;
-    diag d;
+    vvs_diag d;
     int k;
     synth_config(&c);
     assert_int_equal(vvs_source_open(&src, "synthetic:", &c, &d), VVS_OK);
@@ -161,7 +161,7 @@ static void write_frames(void)
         char path[600];
         assert_int_equal(vvs_source_next(&src, 1000, &f, &d), VVS_OK);
         snprintf(path, sizeof path, "%s/frame%d.pgm", dir, k);
-        assert_int_equal(image_write_pgm(path, &f.image, "test_source", &d), VVS_OK);
+        assert_int_equal(vvs_imgfile_write_pgm(path, &f.image, "test_source", &d), VVS_OK);
         vvs_source_release(&src, &f);
     }
     vvs_source_close(&src);
@@ -171,7 +171,7 @@ static void test_files(void **state)
 {
     char uri[600];
     vvs_source_frame f;
-    diag d;
+    vvs_diag d;
     (void)state;
     write_frames();
     snprintf(uri, sizeof uri, "files:%s/frame*.pgm", dir);
@@ -194,7 +194,7 @@ static void test_file_list(void **state)
 {
     vvs_file_list l;
     char pat[600];
-    diag d;
+    vvs_diag d;
     (void)state;
     memset(&l, 0, sizeof l);
     snprintf(pat, sizeof pat, "%s/frame*.pgm", dir);
@@ -217,15 +217,15 @@ static void test_image_views(void **state)
     char *paths[3];
     vvs_target t;
     int32_t failed;
-    diag d;
+    vvs_diag d;
     (void)state;
     snprintf(p0, sizeof p0, "%s/frame0.pgm", dir);
     snprintf(p1, sizeof p1, "%s/frame1.pgm", dir);
     paths[0] = p0;
     paths[1] = p1;
     paths[2] = p0;
-    assert_int_equal(targetspec_parse(TARGET, &t, &d), VVS_OK);
-    pts_init(&set, storage, 3 * NPTS);
+    assert_int_equal(vvs_targetspec_parse(TARGET, &t, &d), VVS_OK);
+    vvs_pts_init(&set, storage, 3 * NPTS);
     assert_int_equal(vvs_image_views_detect(&t, paths, 3, &set, res, &failed, &d), VVS_OK);
     assert_int_equal(set.nviews, 3);
     assert_int_equal(set.width, 640);
@@ -235,7 +235,7 @@ static void test_image_views(void **state)
     assert_string_not_equal(res[2].name, res[0].name); /* made unique */
     /* an unreadable file: its index */
     paths[1] = (char *)"/nonexistent/x.pgm";
-    pts_init(&set, storage, 3 * NPTS);
+    vvs_pts_init(&set, storage, 3 * NPTS);
     assert_int_not_equal(vvs_image_views_detect(&t, paths, 3, &set, res, &failed, &d), VVS_OK);
     assert_int_equal(failed, 1);
     assert_int_equal(vvs_image_views_detect(&t, paths, 0, &set, res, &failed, &d),
@@ -251,14 +251,14 @@ static void test_collect(void **state)
     vvs_view views[4];
     vvs_pose start[4];
     int32_t i, failed;
-    diag d;
+    vvs_diag d;
     (void)state;
     synth_config(&c);
     assert_int_equal(vvs_source_open(&src, "synthetic:", &c, &d), VVS_OK);
     memset(&o, 0, sizeof o);
     o.nviews = 4;
     o.min_move_px = 20.0;
-    pts_init(&set, storage, 4 * NPTS);
+    vvs_pts_init(&set, storage, 4 * NPTS);
     assert_int_equal(vvs_collect_views(&src, &c.synth.target, &o, &set, truth, &st, &d), VVS_OK);
     assert_int_equal(set.nviews, 4);
     assert_int_equal(st.found, 4 + st.duplicates);
@@ -282,7 +282,7 @@ static void test_collect(void **state)
     assert_int_equal(vvs_source_open(&src, "synthetic:", &c, &d), VVS_OK);
     o.min_move_px = 1e9;
     o.max_frames = 6;
-    pts_init(&set, storage, 4 * NPTS);
+    vvs_pts_init(&set, storage, 4 * NPTS);
     assert_int_equal(vvs_collect_views(&src, &c.synth.target, &o, &set, NULL, &st, &d), VVS_OK);
     assert_int_equal(set.nviews, 1);
     assert_int_equal(st.frames, 6);

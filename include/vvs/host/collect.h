@@ -1,7 +1,7 @@
 /* vvs/host/collect.h - views of a target collected from a frame source
  * for calibration (host layer: allocates its detector workspace).
  *
- * Every frame is searched whole (track_detect: chessboard or circle grid);
+ * Every frame is searched whole (vvs_detect_target: chessboard or circle grid);
  * a view is kept unless it is a near duplicate of one kept already
  * (vvs/views.h), until enough views or frames.
  */
@@ -10,7 +10,7 @@
 
 #include <stdint.h>
 #include "vvs/host/source.h"
-#include "pts.h"
+#include "vvs/host/pts.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -33,14 +33,14 @@ typedef struct vvs_collect_stats {
 
 /* From the open source src, detect t in each frame and add the views kept
  * to out ("frameNNNNNN" by sequence; out->width x height from the first
- * frame), which the caller set up empty with pts_init and room for
+ * frame), which the caller set up empty with vvs_pts_init and room for
  * o->nviews x rows x cols points.  truth (may be NULL; o->nviews entries)
  * receives the true pose of each view kept, when the source knows it.
  * VVS_OK however many views were kept (see st); otherwise
  * VVS_ERR_TIMEOUT (d: "no frame for 5 x 2000 ms: giving up"), the source's
  * error (d: "frame source: ..."), VVS_ERR_CAPACITY. */
 vvs_err vvs_collect_views(vvs_source *src, const vvs_target *t, const vvs_collect_opts *o,
-                          pts_set *out, vvs_pose *truth, vvs_collect_stats *st, diag *d);
+                          vvs_pts_set *out, vvs_pose *truth, vvs_collect_stats *st, vvs_diag *d);
 
 #ifdef __cplusplus
 }

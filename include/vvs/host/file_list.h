@@ -10,7 +10,7 @@
 
 #include <stdint.h>
 #include "vvs/error.h"
-#include "diag.h"
+#include "vvs/host/diag.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -26,7 +26,7 @@ typedef struct vvs_file_list {
  * VVS_ERR_NOT_FOUND when nothing matches ("no file matches 'P'" in d),
  * VVS_ERR_IO when the pattern cannot be expanded, VVS_ERR_CAPACITY out of
  * memory; l is unchanged on error. */
-vvs_err vvs_file_list_glob(vvs_file_list *l, const char *pattern, diag *d);
+vvs_err vvs_file_list_glob(vvs_file_list *l, const char *pattern, vvs_diag *d);
 
 /* Append one name (copied). */
 vvs_err vvs_file_list_add(vvs_file_list *l, const char *path);

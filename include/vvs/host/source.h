@@ -40,9 +40,9 @@
 #include "vvs/capture_v4l2.h"
 #include "vvs/render.h"
 #include "vvs/host/file_list.h"
-#include "diag.h"
-#include "image_io.h"
-#include "motion.h"
+#include "vvs/host/diag.h"
+#include "vvs/host/imgfile.h"
+#include "vvs/synth.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -59,7 +59,7 @@ typedef enum vvs_source_kind {
 typedef struct vvs_source_synth {
     vvs_target target;
     vvs_camera cam;         /* renders the frames; width x height = frame size */
-    motion_opts motion;     /* trajectory; motion.fps 0 -> config fps, else 30 */
+    vvs_motion_opts motion;     /* trajectory; motion.fps 0 -> config fps, else 30 */
     vvs_render_opts render; /* noise, blur, seed, supersampling */
 } vvs_source_synth;
 
@@ -99,10 +99,10 @@ typedef struct vvs_source {
     vvs_libcamera lc;
     uint8_t *mem;
     vvs_real *work;
-    motion_scene scene;
+    vvs_motion_scene scene;
     vvs_file_list files;
     int32_t next;
-    image_grey img;
+    vvs_grey_image img;
 } vvs_source;
 
 /* Split uri into its kind and the text after the colon (*arg; "" when
@@ -112,13 +112,13 @@ vvs_err vvs_source_parse_uri(const char *uri, vvs_source_kind *kind, const char 
 /* Open and start the source named by uri with config c (NULL: defaults;
  * synthetic needs one, for its target and camera).  On error s is closed
  * and d says why. */
-vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config *c, diag *d);
+vvs_err vvs_source_open(vvs_source *s, const char *uri, const vvs_source_config *c, vvs_diag *d);
 
 /* The next frame into *f, waiting at most timeout_ms (a signal makes the
  * wait return VVS_ERR_AGAIN, as the ports do).  VVS_OK; VVS_ERR_TIMEOUT /
  * VVS_ERR_AGAIN; VVS_ERR_NOT_FOUND after the last file; the port's or the
  * image reader's error otherwise (d says more for files). */
-vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, diag *d);
+vvs_err vvs_source_next(vvs_source *s, int32_t timeout_ms, vvs_source_frame *f, vvs_diag *d);
 
 /* Give the frame back (no-op for a frame not held). */
 vvs_err vvs_source_release(vvs_source *s, vvs_source_frame *f);
