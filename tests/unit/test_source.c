@@ -42,11 +42,9 @@ static void synth_config(vvs_source_config *c)
     vvs_diag d;
     memset(c, 0, sizeof *c);
     assert_int_equal(vvs_targetspec_parse(TARGET, &c->synth.target, &d), VVS_OK);
-    assert_int_equal(vvs_camera_init(&c->synth.cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0),
+    assert_int_equal(vvs_camera_init(&c->synth.cam, VVS_MODEL_PERSPECTIVE, 640, 480, VVS_R(600.0),
                                      VVS_R(600.0), VVS_R(320.0), VVS_R(240.0)),
                      VVS_OK);
-    c->synth.cam.width = 640;
-    c->synth.cam.height = 480;
     c->synth.render.noise_sigma = VVS_R(0.5);
     c->synth.render.seed = 1;
 }
@@ -302,8 +300,8 @@ static void test_calib_start_guess(void **state)
     (void)state;
     memset(&g, 0, sizeof g);
     g.t.z = VVS_R(0.5);
-    vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, VVS_R(600.0), VVS_R(600.0), VVS_R(320.0),
-                    VVS_R(240.0));
+    vvs_camera_init(&cam, VVS_MODEL_PERSPECTIVE, 640, 480, VVS_R(600.0), VVS_R(600.0),
+                    VVS_R(320.0), VVS_R(240.0));
     assert_int_equal(vvs_calib_start_poses(&cam, &v, 1, &g, &has, &out, &failed), VVS_OK);
     assert_true(out.t.z == VVS_R(0.5));
     has = 0;
