@@ -13,7 +13,7 @@
 # First rule of the fragment, so the default goal stays `all`.
 all: ports
 
-PORTS_SRC := $(sort $(wildcard ports/common/*.c ports/v4l2/*.c ports/fake/*.c ports/file/*.c))
+PORTS_SRC := $(sort $(wildcard ports/common/*.c ports/v4l2/*.c ports/fake/*.c ports/file/*.c ports/source/*.c))
 PORTS_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(PORTS_SRC))
 PORTSLIB := $(BUILDDIR)/libports.a
 PORTS_DEFS :=
@@ -38,6 +38,9 @@ ifeq ($(VVS_WITH_LIBCAMERA),1)
 LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags libcamera))
 LIBCAMERA_LIBS := $(shell $(PKG_CONFIG) --libs libcamera) -lpthread
 PORTS_ALL := $(PORTSLIB) $(LIBCAMERALIB)
+# the frame sources (ports/source) dlopen() the libcamera module
+$(BUILDDIR)/ports/source/source.o: CPPFLAGS += -DVVS_WITH_LIBCAMERA
+PORTS_LDLIBS += -ldl
 else
 PORTS_ALL := $(PORTSLIB)
 endif
@@ -55,7 +58,7 @@ ports: $(PORTS_ALL)
 # by the top wildcard); they link the port library in front of the host
 # layer (the file port decodes with it) and the core.  (= : IMAGE_IO_LDLIBS
 # is mk/tool.mk's.)
-PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_v4l2_fake test_fake test_file)
+PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_v4l2_fake test_fake test_file test_source)
 $(PORTS_TESTS): $(PORTSLIB)
 $(PORTS_TESTS): TEST_LIBS = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS)) -lcmocka -lm
 $(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)

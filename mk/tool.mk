@@ -37,7 +37,6 @@ $(CLI): $(PORTSLIB)
 LCMOD := $(BUILDDIR)/vvs-libcamera.so
 LCMOD_OBJ := $(patsubst ports/libcamera/%.cpp,$(BUILDDIR)/lcmod/%.o,$(LIBCAMERA_SRC))
 ifeq ($(VVS_WITH_LIBCAMERA),1)
-CLI_EXTRA_LDLIBS += -ldl
 $(CLI): $(LCMOD)
 $(CLI): private CPPFLAGS += -DVVS_WITH_LIBCAMERA
 all: $(LCMOD)

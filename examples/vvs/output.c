@@ -96,8 +96,8 @@ void cli_print_human(FILE *f, const cli_result *r)
     }
     if (r->n_outliers > 0)
         fprintf(f, "\n%d outlier view%s (rms above %g x the median view rms and %g px)%s\n",
-                (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", CLI_OUTLIER_RATIO,
-                CLI_OUTLIER_MIN_PX,
+                (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", VVS_OUTLIER_RATIO,
+                VVS_OUTLIER_MIN_PX,
                 r->n_dropped > 0 ? ": left out of the final solve" : "; --drop-outliers leaves them out");
     if (r->output && strcmp(r->output, "-") != 0)
         fprintf(f, "\nwrote %s\n", r->output);
@@ -126,10 +126,142 @@ static void stats_keys(vvs_json_writer *w, const vvs_err_stats *s)
     vvs_json_num(w, (double)s->std_px);
 }
 
+/* {"name": value, ...} over parameters [from, to) of a camera. */
+static void param_obj(vvs_json_writer *w, vvs_model model, const vvs_real *p, int32_t from, int32_t to)
+{
+    int32_t i;
+    vvs_json_obj_begin(w);
+    for (i = from; i < to; i++) {
+        vvs_json_key(w, vvs_param_name(model, i));
+        vvs_json_num(w, (double)p[i]);
+    }
+    vvs_json_obj_end(w);
+}
+
+/* model ... fixed: the camera and what was estimated. */
+static void json_camera(vvs_json_writer *w, const cli_result *r)
+{
+    int32_t i, np = vvs_model_nparams(r->cam.model);
+    vvs_json_key(w, "model");
+    vvs_json_str(w, vvs_model_name(r->cam.model));
+    vvs_json_key(w, "image_size");
+    if (r->cam.width > 0) {
+        vvs_json_arr_begin_flat(w);
+        vvs_json_int(w, (long)r->cam.width);
+        vvs_json_int(w, (long)r->cam.height);
+        vvs_json_arr_end(w);
+    } else {
+        vvs_json_null(w);
+    }
+    vvs_json_key(w, "intrinsics");
+    param_obj(w, r->cam.model, r->cam.p, 0, 4);
+    vvs_json_key(w, "distortion");
+    param_obj(w, r->cam.model, r->cam.p, 4, np);
+    vvs_json_key(w, "stddev");
+    param_obj(w, r->cam.model, r->stddev_p, 0, r->estimated ? np : 0);
+    vvs_json_key(w, "fixed");
+    vvs_json_arr_begin_flat(w);
+    for (i = 0; r->estimated && i < np; i++)
+        if (is_fixed(r, i))
+            vvs_json_str(w, vvs_param_name(r->cam.model, i));
+    vvs_json_arr_end(w);
+}
+
+/* camera_source ... truth: where the data came from. */
+static void json_inputs(vvs_json_writer *w, const cli_result *r)
+{
+    if (r->camera_source) {
+        vvs_json_key(w, "camera_source");
+        vvs_json_str(w, r->camera_source);
+    }
+    if (r->target) {
+        vvs_json_key(w, "target");
+        vvs_json_str(w, r->target);
+    }
+    if (r->source) {
+        vvs_json_key(w, "source");
+        vvs_json_str(w, r->source);
+        vvs_json_key(w, "frames_seen");
+        vvs_json_int(w, (long)r->frames_seen);
+    }
+    if (r->images) {
+        vvs_json_key(w, "images");
+        cli_json_images(w, r->images, r->nimages);
+    }
+    if (r->estimated) {
+        vvs_json_key(w, "n_outliers");
+        vvs_json_int(w, (long)r->n_outliers);
+        vvs_json_key(w, "n_dropped");
+        vvs_json_int(w, (long)r->n_dropped);
+    }
+    if (r->truth) {
+        vvs_json_key(w, "truth");
+        vvs_json_obj_begin(w);
+        vvs_json_key(w, "model");
+        vvs_json_str(w, vvs_model_name(r->truth->model));
+        vvs_json_key(w, "intrinsics");
+        param_obj(w, r->truth->model, r->truth->p, 0, 4);
+        vvs_json_key(w, "distortion");
+        param_obj(w, r->truth->model, r->truth->p, 4, vvs_model_nparams(r->truth->model));
+        vvs_json_obj_end(w);
+    }
+}
+
+/* One element of "views". */
+static void json_view(vvs_json_writer *w, const cli_result *r, const cli_view_result *v)
+{
+    vvs_json_obj_begin(w);
+    vvs_json_key(w, "name");
+    vvs_json_str(w, v->name);
+    if (v->method) {
+        vvs_json_key(w, "status");
+        vvs_json_str(w, cli_status_name(v->status));
+        vvs_json_key(w, "method");
+        vvs_json_str(w, v->method);
+        vvs_json_key(w, "iterations");
+        vvs_json_int(w, (long)v->iterations);
+        vvs_json_key(w, "termination");
+        vvs_json_str(w, cli_term_name(v->termination));
+        if (v->ambiguity >= VVS_R(0.0)) {
+            vvs_json_key(w, "ambiguity");
+            vvs_json_num(w, (double)v->ambiguity);
+        }
+    }
+    vvs_json_key(w, "n_points");
+    vvs_json_int(w, (long)v->err.n);
+    vvs_json_key(w, "pose");
+    if (v->has_pose)
+        num_arr(w, v->pose, 6);
+    else
+        vvs_json_null(w);
+    vvs_json_key(w, "rms_px");
+    vvs_json_num(w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
+    vvs_json_key(w, "max_px");
+    vvs_json_num(w, v->has_pose ? (double)v->err.max_px : (double)NAN);
+    vvs_json_key(w, "stddev_pose");
+    if (v->has_pose)
+        num_arr(w, v->stddev_pose, 6);
+    else
+        vvs_json_null(w);
+    if (r->estimated) {
+        vvs_json_key(w, "outlier");
+        vvs_json_bool(w, v->outlier);
+        vvs_json_key(w, "dropped");
+        vvs_json_bool(w, v->dropped);
+    }
+    if (v->has_truth) {
+        vvs_json_key(w, "truth_err_rot_deg");
+        vvs_json_num(w, (double)v->truth_rot_deg);
+        vvs_json_key(w, "truth_err_trans_mm");
+        vvs_json_num(w, (double)v->truth_trans_mm);
+    }
+    vvs_json_obj_end(w);
+}
+
 int cli_print_json(FILE *f, const cli_result *r)
 {
     vvs_json_writer w;
-    int32_t i, np = vvs_model_nparams(r->cam.model);
+    int32_t i;
 
     vvs_json_init(&w, f, 1);
     vvs_json_obj_begin(&w);
@@ -141,46 +273,7 @@ int cli_print_json(FILE *f, const cli_result *r)
         vvs_json_key(&w, "error");
         vvs_json_str(&w, r->error ? r->error : vvs_strerror(r->status));
     }
-    vvs_json_key(&w, "model");
-    vvs_json_str(&w, vvs_model_name(r->cam.model));
-    vvs_json_key(&w, "image_size");
-    if (r->cam.width > 0) {
-        vvs_json_arr_begin_flat(&w);
-        vvs_json_int(&w, (long)r->cam.width);
-        vvs_json_int(&w, (long)r->cam.height);
-        vvs_json_arr_end(&w);
-    } else {
-        vvs_json_null(&w);
-    }
-    vvs_json_key(&w, "intrinsics");
-    vvs_json_obj_begin(&w);
-    for (i = 0; i < 4; i++) {
-        vvs_json_key(&w, vvs_param_name(r->cam.model, i));
-        vvs_json_num(&w, (double)r->cam.p[i]);
-    }
-    vvs_json_obj_end(&w);
-    vvs_json_key(&w, "distortion");
-    vvs_json_obj_begin(&w);
-    for (i = 4; i < np; i++) {
-        vvs_json_key(&w, vvs_param_name(r->cam.model, i));
-        vvs_json_num(&w, (double)r->cam.p[i]);
-    }
-    vvs_json_obj_end(&w);
-    vvs_json_key(&w, "stddev");
-    vvs_json_obj_begin(&w);
-    if (r->estimated) {
-        for (i = 0; i < np; i++) {
-            vvs_json_key(&w, vvs_param_name(r->cam.model, i));
-            vvs_json_num(&w, (double)r->stddev_p[i]);
-        }
-    }
-    vvs_json_obj_end(&w);
-    vvs_json_key(&w, "fixed");
-    vvs_json_arr_begin_flat(&w);
-    for (i = 0; r->estimated && i < np; i++)
-        if (is_fixed(r, i))
-            vvs_json_str(&w, vvs_param_name(r->cam.model, i));
-    vvs_json_arr_end(&w);
+    json_camera(&w, r);
     vvs_json_key(&w, "n_points");
     vvs_json_int(&w, (long)r->n_points);
     stats_keys(&w, &r->err);
@@ -196,105 +289,13 @@ int cli_print_json(FILE *f, const cli_result *r)
     vvs_json_str(&w, cli_term_name(r->termination));
     vvs_json_key(&w, "cond");
     vvs_json_num(&w, (double)r->cond);
-    if (r->camera_source) {
-        vvs_json_key(&w, "camera_source");
-        vvs_json_str(&w, r->camera_source);
-    }
-    if (r->target) {
-        vvs_json_key(&w, "target");
-        vvs_json_str(&w, r->target);
-    }
-    if (r->source) {
-        vvs_json_key(&w, "source");
-        vvs_json_str(&w, r->source);
-        vvs_json_key(&w, "frames_seen");
-        vvs_json_int(&w, (long)r->frames_seen);
-    }
-    if (r->images) {
-        vvs_json_key(&w, "images");
-        cli_json_images(&w, r->images, r->nimages);
-    }
-    if (r->estimated) {
-        vvs_json_key(&w, "n_outliers");
-        vvs_json_int(&w, (long)r->n_outliers);
-        vvs_json_key(&w, "n_dropped");
-        vvs_json_int(&w, (long)r->n_dropped);
-    }
-    if (r->truth) {
-        int32_t tn = vvs_model_nparams(r->truth->model);
-        vvs_json_key(&w, "truth");
-        vvs_json_obj_begin(&w);
-        vvs_json_key(&w, "model");
-        vvs_json_str(&w, vvs_model_name(r->truth->model));
-        vvs_json_key(&w, "intrinsics");
-        vvs_json_obj_begin(&w);
-        for (i = 0; i < 4; i++) {
-            vvs_json_key(&w, vvs_param_name(r->truth->model, i));
-            vvs_json_num(&w, (double)r->truth->p[i]);
-        }
-        vvs_json_obj_end(&w);
-        vvs_json_key(&w, "distortion");
-        vvs_json_obj_begin(&w);
-        for (i = 4; i < tn; i++) {
-            vvs_json_key(&w, vvs_param_name(r->truth->model, i));
-            vvs_json_num(&w, (double)r->truth->p[i]);
-        }
-        vvs_json_obj_end(&w);
-        vvs_json_obj_end(&w);
-    }
+    json_inputs(&w, r);
     vvs_json_key(&w, "output");
     vvs_json_str(&w, r->output);
     vvs_json_key(&w, "views");
     vvs_json_arr_begin(&w);
-    for (i = 0; i < r->nviews; i++) {
-        const cli_view_result *v = &r->views[i];
-        vvs_json_obj_begin(&w);
-        vvs_json_key(&w, "name");
-        vvs_json_str(&w, v->name);
-        if (v->method) {
-            vvs_json_key(&w, "status");
-            vvs_json_str(&w, cli_status_name(v->status));
-            vvs_json_key(&w, "method");
-            vvs_json_str(&w, v->method);
-            vvs_json_key(&w, "iterations");
-            vvs_json_int(&w, (long)v->iterations);
-            vvs_json_key(&w, "termination");
-            vvs_json_str(&w, cli_term_name(v->termination));
-            if (v->ambiguity >= VVS_R(0.0)) {
-                vvs_json_key(&w, "ambiguity");
-                vvs_json_num(&w, (double)v->ambiguity);
-            }
-        }
-        vvs_json_key(&w, "n_points");
-        vvs_json_int(&w, (long)v->err.n);
-        vvs_json_key(&w, "pose");
-        if (v->has_pose)
-            num_arr(&w, v->pose, 6);
-        else
-            vvs_json_null(&w);
-        vvs_json_key(&w, "rms_px");
-        vvs_json_num(&w, v->has_pose ? (double)v->err.rms_px : (double)NAN);
-        vvs_json_key(&w, "max_px");
-        vvs_json_num(&w, v->has_pose ? (double)v->err.max_px : (double)NAN);
-        vvs_json_key(&w, "stddev_pose");
-        if (v->has_pose)
-            num_arr(&w, v->stddev_pose, 6);
-        else
-            vvs_json_null(&w);
-        if (r->estimated) {
-            vvs_json_key(&w, "outlier");
-            vvs_json_bool(&w, v->outlier);
-            vvs_json_key(&w, "dropped");
-            vvs_json_bool(&w, v->dropped);
-        }
-        if (v->has_truth) {
-            vvs_json_key(&w, "truth_err_rot_deg");
-            vvs_json_num(&w, (double)v->truth_rot_deg);
-            vvs_json_key(&w, "truth_err_trans_mm");
-            vvs_json_num(&w, (double)v->truth_trans_mm);
-        }
-        vvs_json_obj_end(&w);
-    }
+    for (i = 0; i < r->nviews; i++)
+        json_view(&w, r, &r->views[i]);
     vvs_json_arr_end(&w);
     vvs_json_obj_end(&w);
     return vvs_json_end(&w) == VVS_OK ? 0 : -1;

@@ -20,5 +20,8 @@
 #include "vvs/host/imgfile.h"
 #include "vvs/host/targetspec.h"
 #include "vvs/host/json.h"
+#include "vvs/host/clock.h"
+#include "vvs/host/file_list.h"
+#include "vvs/host/image_views.h"
 
 #endif /* VVS_HOST_H */
