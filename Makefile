@@ -59,13 +59,15 @@ HOSTLIB := $(BUILDDIR)/libvvs_host.a
 CLI_SRC := $(sort $(wildcard examples/vvs/*.c))
 CLI := $(BUILDDIR)/vvs
 
-# Unit tests: one CMocka executable per tests/unit/test_*.c (C) or .cpp (C++, Eigen).
-TEST_C := $(sort $(wildcard tests/unit/test_*.c))
-TEST_CXX := $(sort $(wildcard tests/unit/test_*.cpp))
+# Unit tests: one CMocka executable per tests/unit/<layer>/test_*.c (C) or
+# .cpp (C++, Eigen), linked with its layer and those below only: a core test
+# links libvvs.a alone, so it cannot lean on the host layer (rules below).
+TEST_LAYERS := core host ports
+TEST_C := $(sort $(wildcard $(TEST_LAYERS:%=tests/unit/%/test_*.c)))
+TEST_CXX := $(sort $(wildcard $(TEST_LAYERS:%=tests/unit/%/test_*.cpp)))
 TEST_SUPPORT := $(sort $(wildcard tests/support/*.c))
 TEST_SUPPORT_OBJ := $(patsubst %.c,$(BUILDDIR)/%.o,$(TEST_SUPPORT))
-TEST_BIN := $(patsubst tests/unit/%.c,$(BUILDDIR)/tests/%,$(TEST_C)) \
-            $(patsubst tests/unit/%.cpp,$(BUILDDIR)/tests/%,$(TEST_CXX))
+TEST_BIN := $(addprefix $(BUILDDIR)/tests/,$(basename $(notdir $(TEST_C) $(TEST_CXX))))
 # Shell-driven tests of the tool (skipped under EXEC= cross runs).
 TEST_SH := $(if $(EXEC),,$(sort $(wildcard tests/cli/test_*.sh)))
 TEST_CPPFLAGS := -Itests/support -I/usr/include/eigen3
@@ -111,12 +113,24 @@ $(CLI): $(CLI_SRC) $(HOSTLIB) $(LIB)
 
 # aarch64-linux-gnu-gcc 12 (float) ICEs vectorising a reduction in this test
 $(BUILDDIR)/tests/test_pose_engine: TEST_CPPFLAGS += -fno-tree-vectorize
-$(BUILDDIR)/tests/%: tests/unit/%.c $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
-	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CFLAGS) -Wno-missing-prototypes $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
-$(BUILDDIR)/tests/%: tests/unit/%.cpp $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB)
-	@mkdir -p $(dir $@)
-	$(CXX) $(CPPFLAGS) $(TEST_CPPFLAGS) $(CXXFLAGS) $< $(TEST_SUPPORT_OBJ) $(HOSTLIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
+# The libraries of each layer's tests, in link order (PORTSLIB and the
+# image libraries come from the fragments: the rules are written after them).
+TEST_LAYER_LIBS_core = $(LIB)
+TEST_LAYER_LIBS_host = $(HOSTLIB) $(LIB) $(IMAGE_IO_LDLIBS)
+TEST_LAYER_LIBS_ports = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS))
+define test_layer_rules
+$(BUILDDIR)/tests/%: tests/unit/$(1)/%.c $(TEST_SUPPORT_OBJ) $(filter %.a,$(TEST_LAYER_LIBS_$(1)))
+	@mkdir -p $$(@D)
+	$$(CC) $$(CPPFLAGS) $$(TEST_CPPFLAGS) $$(CFLAGS) -Wno-missing-prototypes $$< $(TEST_SUPPORT_OBJ) $$(TEST_LAYER_LIBS_$(1)) $$(LDFLAGS) $$(TEST_LIBS) -o $$@
+$(BUILDDIR)/tests/%: tests/unit/$(1)/%.cpp $(TEST_SUPPORT_OBJ) $(filter %.a,$(TEST_LAYER_LIBS_$(1)))
+	@mkdir -p $$(@D)
+	$$(CXX) $$(CPPFLAGS) $$(TEST_CPPFLAGS) $$(CXXFLAGS) $$< $(TEST_SUPPORT_OBJ) $$(TEST_LAYER_LIBS_$(1)) $$(LDFLAGS) $$(TEST_LIBS) -o $$@
+endef
+$(foreach l,$(TEST_LAYERS),$(eval $(call test_layer_rules,$(l))))
+# The tests' old places (tests/unit/test_*, before the layer folders): a
+# dependency file written before the move still names them, and this keeps
+# such a build directory building (the relink rewrites the file).
+$(addprefix tests/unit/,$(notdir $(TEST_C) $(TEST_CXX))):
 $(TEST_SUPPORT_OBJ): CPPFLAGS += $(TEST_CPPFLAGS)
 
 # Run every unit test; the summary line is the plain "N passed, N failed".

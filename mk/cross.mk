@@ -54,7 +54,7 @@ CROSS_TIMEOUT ?= 900
 # ENOTTY; the port maps both to VVS_ERR_UNSUPPORTED.
 CROSS_SKIP ?= test_detect_chessboard test_detect_circles
 CROSS_ARMHF_REALS ?= double
-CROSS_TEST_C = $(filter-out $(CROSS_SKIP:%=tests/unit/%.c),$(TEST_C))
+CROSS_TEST_C = $(foreach f,$(TEST_C),$(if $(filter $(CROSS_SKIP),$(basename $(notdir $(f)))),,$(f)))
 
 ifeq ($(VVS_FMA),1)
 CFLAGS += -ffp-contract=fast

@@ -54,16 +54,11 @@ $(LIBCAMERALIB): $(LIBCAMERA_OBJ)
 .PHONY: ports ports-headers
 ports: $(PORTS_ALL)
 
-# Unit tests of the ports (tests/unit/test_<port>.c are already in TEST_BIN
-# by the top wildcard); they link the port library in front of the host
-# layer (the file port decodes with it) and the core.  (= : IMAGE_IO_LDLIBS
-# is mk/tool.mk's.)
-PORTS_TESTS := $(addprefix $(BUILDDIR)/tests/,test_v4l2 test_v4l2_fake test_fake test_file test_source)
-$(PORTS_TESTS): $(PORTSLIB)
-$(PORTS_TESTS): TEST_LIBS = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS)) -lcmocka -lm
+# Unit tests of the ports are tests/unit/ports/ (the Makefile's layer rules
+# link them with the ports, the host layer and the core).
 $(BUILDDIR)/tests/test_v4l2 $(BUILDDIR)/tests/test_file: TEST_CPPFLAGS += $(PORTS_DEFS)
 
-# tests/unit/test_libcamera.cpp compiles to a "skipped" stub without
+# tests/unit/ports/test_libcamera.cpp compiles to a "skipped" stub without
 # libcamera; with it, it links the port and libcamera.
 ifeq ($(VVS_WITH_LIBCAMERA),1)
 $(BUILDDIR)/tests/test_libcamera: $(LIBCAMERALIB) $(PORTSLIB)

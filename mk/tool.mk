@@ -63,7 +63,6 @@ endif
 
 # Unit tests of imgfile link its libraries.
 $(BUILDDIR)/tests/test_imgfile: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
-$(BUILDDIR)/tests/test_imgfile: TEST_LIBS += $(IMAGE_IO_LDLIBS)
 
 # Debian packages for PNG input and output.
 VVS_PKGS_tool := libpng-dev pkg-config

@@ -4,7 +4,7 @@
  * workspace, Schur complement or camera updates: what vvs_pose_solve and
  * tracking run, so a firmware that only needs poses links 6x6 algebra, one
  * accumulator and a small stack.  The step policy (lm.c) is the engine's,
- * so both stop alike; tests/unit/test_pose.c checks they agree.
+ * so both stop alike; tests/unit/core/test_pose.c checks they agree.
  * The points are checked (vvs__check_points: n >= 4, finite, not collinear).
  */
 #include <string.h>

@@ -2,7 +2,7 @@
  *
  * See vvs/capture_v4l2.h for the behaviour.  Every system call goes through
  * ctx->config.sys (vvs_v4l2_sys_real by default, sys_real.c), so the whole
- * file runs unchanged against the emulated driver of tests/unit/test_v4l2.c.
+ * file runs unchanged against the emulated driver of tests/unit/ports/test_v4l2.c.
  * Single- and multi-planar devices share every path: the layouts differ only
  * in where a format's or a buffer's numbers sit (fmt_info, buf_prep, plane0),
  * and only plane 0, the Y plane, is ever mapped or read.
