@@ -29,7 +29,7 @@ vvs_space := $(vvs_empty) $(vvs_empty)
 vvs_cmake_list = $(subst $(vvs_space),;,$(strip $(1)))
 VVS_HOST_REQ := $(if $(filter 1,$(VVS_WITH_TURBOJPEG)),libturbojpeg) $(if $(filter 1,$(VVS_WITH_PNG)),libpng)
 VVS_PORTS_REQ := $(if $(filter 1,$(VVS_WITH_TURBOJPEG)),libturbojpeg) $(if $(VVS_HAS_LC),libcamera)
-VVS_LC_LDLIBS := $(if $(VVS_HAS_LC),-lstdc++ -lpthread)
+VVS_LC_LDLIBS := $(if $(VVS_HAS_LC),-lstdc++ -lpthread -ldl)
 VVS_POINTER_SIZE = $(shell echo __SIZEOF_POINTER__ | $(CC) -E -P - 2>/dev/null | tail -n 1)
 vvs_install_subst = sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VVS_VERSION)|g' \
   -e 's|@MAJOR@|$(call vvs_version_part,1)|g' -e 's|@MINOR@|$(call vvs_version_part,2)|g' \

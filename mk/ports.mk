@@ -38,7 +38,8 @@ ifeq ($(VVS_WITH_LIBCAMERA),1)
 LIBCAMERA_CFLAGS := $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags libcamera))
 LIBCAMERA_LIBS := $(shell $(PKG_CONFIG) --libs libcamera) -lpthread
 PORTS_ALL := $(PORTSLIB) $(LIBCAMERALIB)
-# the frame sources (ports/source) dlopen() the libcamera module
+# the frame sources (ports/source) dlopen() the libcamera module (installed
+# .pc files: mk/install.mk adds -ldl too)
 $(BUILDDIR)/ports/source/source.o: CPPFLAGS += -DVVS_WITH_LIBCAMERA
 PORTS_LDLIBS += -ldl
 else

@@ -27,8 +27,10 @@ vvs_err vvs_views_nearest(const vvs_point *pts, int32_t n, const vvs_point *kept
     if (!pts || n < 1 || nkept < 0 || (nkept > 0 && !kept))
         return VVS_ERR_INVALID;
     for (v = 0; v < nkept; v++) {
-        double m;
-        vvs_views_mean_move(pts, kept + (size_t)v * (size_t)n, n, &m);
+        double m = HUGE_VAL;
+        vvs_err e = vvs_views_mean_move(pts, kept + (size_t)v * (size_t)n, n, &m);
+        if (e != VVS_OK)
+            return e;
         if (m < nearest)
             nearest = m;
     }

@@ -102,6 +102,12 @@ int cli_usage_check(const char *cmd, const char *usage, const cli_table *tables,
 int cli_parse_reals(const char *s, vvs_real *out, int n);
 /* An integer in [lo, hi]. 0 on success. */
 int cli_parse_long(const char *s, long lo, long hi, long *out);
+/* --max-iter S: an integer in [1, 1000000] into *out.  0, or -1 with a
+ * message printed. */
+int cli_parse_max_iter(const char *cmd, const char *s, int32_t *out);
+/* --intrinsics px,py,u0,v0 for a camera of model (the image size is left
+ * 0: unknown until the points are read).  0, or -1 with a message printed. */
+int cli_parse_intrinsics(const char *cmd, const char *spec, vvs_model model, vvs_camera *cam);
 
 /* --model SPEC: perspective | radial | weng | brown[:k1|k1k2|k1k2p1p2|full].
  * Sets *model and *fix (brown subsets fix the absent coefficients).
@@ -148,6 +154,8 @@ void cli_print_image(FILE *f, const vvs_image_view_result *r);
 void cli_print_images(FILE *f, const vvs_image_view_result *r, int32_t n);
 /* The "images" array of the JSON outputs (a key must be pending). */
 void cli_json_images(vvs_json_writer *w, const vvs_image_view_result *r, int32_t n);
+/* A pose as the flat JSON array [tx ty tz rx ry rz]. */
+void cli_json_pose(vvs_json_writer *w, const vvs_pose *p);
 
 /* --- naming ------------------------------------------------------------- */
 

@@ -277,16 +277,33 @@ int cli_load_camera(const char *cmd, const char *camera, const char *intr, vvs_c
             return -1;
         }
     } else {
-        vvs_real k[4];
         memset(cam, 0, sizeof *cam);
-        if (cli_parse_reals(intr, k, 4) != 0 ||
-            vvs_camera_init(cam, VVS_MODEL_PERSPECTIVE, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
-            cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
-                      intr);
-            return -1;
-        }
-        cam->width = cam->height = 0; /* unknown: the caller takes it from the points */
+        return cli_parse_intrinsics(cmd, intr, VVS_MODEL_PERSPECTIVE, cam);
     }
+    return 0;
+}
+
+int cli_parse_intrinsics(const char *cmd, const char *spec, vvs_model model, vvs_camera *cam)
+{
+    vvs_real k[4];
+    if (cli_parse_reals(spec, k, 4) != 0 ||
+        vvs_camera_init(cam, model, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
+        cli_error(cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got '%s'",
+                  spec);
+        return -1;
+    }
+    cam->width = cam->height = 0; /* unknown here: the caller takes it from the points */
+    return 0;
+}
+
+int cli_parse_max_iter(const char *cmd, const char *s, int32_t *out)
+{
+    long n;
+    if (cli_parse_long(s, 1, 1000000, &n) != 0) {
+        cli_error(cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'", s);
+        return -1;
+    }
+    *out = (int32_t)n;
     return 0;
 }
 

@@ -244,26 +244,11 @@ static int check_args(calib_run *r)
         return -1;
     r->opts.fix = r->fix;
     r->opts.tie_aspect = a->tie;
-    if (a->max_iter) {
-        long n;
-        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
-            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
-                      a->max_iter);
-            return -1;
-        }
-        r->opts.max_iter = (int32_t)n;
-    }
+    if (a->max_iter && cli_parse_max_iter(r->cmd, a->max_iter, &r->opts.max_iter) != 0)
+        return -1;
     r->cam.model = r->model;
-    if (a->intr) {
-        vvs_real k[4];
-        if (cli_parse_reals(a->intr, k, 4) != 0 ||
-            vvs_camera_init(&r->cam, r->model, 1, 1, k[0], k[1], k[2], k[3]) != VVS_OK) {
-            cli_error(r->cmd, "--intrinsics: expected px,py,u0,v0 (finite, px and py > 0), got "
-                              "'%s'", a->intr);
-            return -1;
-        }
-        r->cam.width = r->cam.height = 0; /* unknown until the points are read */
-    }
+    if (a->intr && cli_parse_intrinsics(r->cmd, a->intr, r->model, &r->cam) != 0)
+        return -1;
     return 0;
 }
 

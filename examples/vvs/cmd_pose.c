@@ -102,15 +102,8 @@ static int setup(pose_run *r, int argc, char **argv)
         cli_error(r->cmd, "give exactly one of --camera FILE and --intrinsics px,py,u0,v0");
         return -1;
     }
-    if (a->max_iter) {
-        long n;
-        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
-            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
-                      a->max_iter);
-            return -1;
-        }
-        r->opts.max_iter = (int32_t)n;
-    }
+    if (a->max_iter && cli_parse_max_iter(r->cmd, a->max_iter, &r->opts.max_iter) != 0)
+        return -1;
     return cli_load_camera(r->cmd, a->camera, a->intr, &r->cam);
 }
 

@@ -115,17 +115,6 @@ static int scene_options(const char *cmd, const synth_args *a, vvs_scene_opts *o
     return a->image ? parse_image(cmd, a->image, o) : 0;
 }
 
-static void json_pose(vvs_json_writer *w, const vvs_pose *p)
-{
-    vvs_real v[6];
-    int k;
-    vvs_pose_to_vec(p, v);
-    vvs_json_arr_begin_flat(w);
-    for (k = 0; k < 6; k++)
-        vvs_json_num(w, (double)v[k]);
-    vvs_json_arr_end(w);
-}
-
 /* The truth as JSON: 0, or -1 when writing failed. */
 static int print_truth(FILE *rep, const vvs_camera *cam, const vvs_pts_set *set,
                        const vvs_pose *poses, int32_t nviews)
@@ -162,7 +151,7 @@ static int print_truth(FILE *rep, const vvs_camera *cam, const vvs_pts_set *set,
         vvs_json_key(&w, "name");
         vvs_json_str(&w, set->views[i].name);
         vvs_json_key(&w, "pose");
-        json_pose(&w, &poses[i]);
+        cli_json_pose(&w, &poses[i]);
         vvs_json_obj_end(&w);
     }
     vvs_json_arr_end(&w);

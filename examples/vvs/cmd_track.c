@@ -117,17 +117,6 @@ typedef struct frame_out {
     double lat, age, erot, etr;
 } frame_out;
 
-static void print_pose_json(vvs_json_writer *w, const vvs_pose *p)
-{
-    vvs_real v[6];
-    int k;
-    vvs_pose_to_vec(p, v);
-    vvs_json_arr_begin_flat(w);
-    for (k = 0; k < 6; k++)
-        vvs_json_num(w, (double)v[k]);
-    vvs_json_arr_end(w);
-}
-
 /* The camera: --camera / --intrinsics, or the synthetic truth. */
 static int pick_camera(track_run *r)
 {
@@ -150,15 +139,8 @@ static int pick_camera(track_run *r)
 static int parse_numbers(track_run *r)
 {
     const track_args *a = &r->a;
-    if (a->max_iter) {
-        long n;
-        if (cli_parse_long(a->max_iter, 1, 1000000, &n) != 0) {
-            cli_error(r->cmd, "--max-iter: expected an integer in [1, 1000000], got '%s'",
-                      a->max_iter);
-            return -1;
-        }
-        r->to.max_iter = (int32_t)n;
-    }
+    if (a->max_iter && cli_parse_max_iter(r->cmd, a->max_iter, &r->to.max_iter) != 0)
+        return -1;
     if (a->frames && cli_parse_long(a->frames, 1, 100000000L, &r->max_frames) != 0) {
         cli_error(r->cmd, "--frames: an integer in [1, 100000000], got '%s'", a->frames);
         return -1;
@@ -339,7 +321,7 @@ static int print_frame_json(const vvs_source_frame *f, const vvs_track_result *t
     vvs_json_str(&w, cli_status_name(t->status));
     vvs_json_key(&w, "pose");
     if (!lost)
-        print_pose_json(&w, &t->pose);
+        cli_json_pose(&w, &t->pose);
     else
         vvs_json_null(&w);
     vvs_json_key(&w, "rms_px");
@@ -362,7 +344,7 @@ static int print_frame_json(const vvs_source_frame *f, const vvs_track_result *t
     }
     if (f->has_truth) {
         vvs_json_key(&w, "truth");
-        print_pose_json(&w, &f->truth);
+        cli_json_pose(&w, &f->truth);
         vvs_json_key(&w, "err_rot_deg");
         vvs_json_num(&w, o->erot >= 0.0 ? o->erot : (double)NAN);
         vvs_json_key(&w, "err_trans_mm");

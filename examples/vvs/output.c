@@ -300,3 +300,14 @@ int cli_print_json(FILE *f, const cli_result *r)
     vvs_json_obj_end(&w);
     return vvs_json_end(&w) == VVS_OK ? 0 : -1;
 }
+
+void cli_json_pose(vvs_json_writer *w, const vvs_pose *p)
+{
+    vvs_real v[6];
+    int k;
+    vvs_pose_to_vec(p, v);
+    vvs_json_arr_begin_flat(w);
+    for (k = 0; k < 6; k++)
+        vvs_json_num(w, (double)v[k]);
+    vvs_json_arr_end(w);
+}

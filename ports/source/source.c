@@ -208,29 +208,45 @@ static vvs_err open_v4l2(vvs_source *s, const char *arg, const vvs_source_config
 }
 
 #ifdef VVS_WITH_LIBCAMERA
-/* The libcamera port lives in a module next to the program (see
- * mk/tool.mk): libcamera's own libraries load only when a libcamera
- * camera is asked for.  Its ops table is a data symbol, so no function
- * pointer goes through dlsym's void *.  The module stays loaded. */
+/* dlopen() the module at <the program's directory>/rel (into path[len]). */
+static void *open_beside_program(char *path, size_t len, const char *rel)
+{
+    ssize_t n = readlink("/proc/self/exe", path, len - 1);
+    char *slash;
+    if (n <= 0)
+        n = 0;
+    path[n] = '\0';
+    slash = strrchr(path, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        path[0] = '\0';
+    if (strlen(path) + strlen(rel) >= len)
+        return NULL;
+    strcat(path, rel);
+    return dlopen(path, RTLD_NOW | RTLD_LOCAL);
+}
+
+/* The libcamera port lives in a module (see mk/tool.mk): libcamera's own
+ * libraries load only when a libcamera camera is asked for.  It is at
+ * $VVS_LIBCAMERA_MODULE, else next to the program (the build tree), else
+ * in ../lib/vvs/ from it (an installed tool, mk/install.mk).  Its ops
+ * table is a data symbol, so no function pointer goes through dlsym's
+ * void *.  The module stays loaded. */
 static const vvs_capture_ops *load_libcamera(vvs_diag *d)
 {
     static void *module;
-    char path[4096];
+    static char path[4096];
     const char *env = getenv("VVS_LIBCAMERA_MODULE");
     const vvs_capture_ops *ops;
-    if (env && env[0]) {
+    if (!module && env && env[0]) {
         snprintf(path, sizeof path, "%s", env);
-    } else {
-        ssize_t n = readlink("/proc/self/exe", path, sizeof path - sizeof LIBCAMERA_MODULE - 1);
-        char *slash;
-        if (n <= 0)
-            n = 0;
-        path[n] = '\0';
-        slash = strrchr(path, '/');
-        memcpy(slash ? slash + 1 : path, LIBCAMERA_MODULE, sizeof LIBCAMERA_MODULE);
-    }
-    if (!module)
         module = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    } else if (!module) {
+        module = open_beside_program(path, sizeof path, LIBCAMERA_MODULE);
+        if (!module)
+            module = open_beside_program(path, sizeof path, "../lib/vvs/" LIBCAMERA_MODULE);
+    }
     if (!module) {
         vvs_diag_set(d, 0, "cannot load the libcamera port: %s (set VVS_LIBCAMERA_MODULE to the "
                        "module's path)", dlerror());
