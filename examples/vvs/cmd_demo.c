@@ -127,7 +127,7 @@ static int demo_calibrate(uint64_t seed, vvs_scene_opts *o, vvs_camera *truth, v
     o->model = VVS_MODEL_BROWN;
     o->fix = 1u << VVS_P_K3; /* brown:k1k2p1p2, the tool's default */
     o->nviews = DEMO_VIEWS;
-    o->noise_px = 0.2;
+    o->noise_px = VVS_R(0.2);
     o->seed = seed;
     o->width = 640;
     o->height = 480;

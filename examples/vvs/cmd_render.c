@@ -188,7 +188,7 @@ static int parse_pose(render_run *r)
     vvs_target_point(&r->t, r->t.rows * r->t.cols - 1, &c);
     c.x *= VVS_R(0.5);
     c.y *= VVS_R(0.5);
-    vvs_synth_look_at(&c, (double)lv[0], (double)lv[1], (double)lv[2], (double)lv[3], &r->cMo);
+    vvs_synth_look_at(&c, lv[0], lv[1], lv[2], lv[3], &r->cMo);
     return 0;
 }
 

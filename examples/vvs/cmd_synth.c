@@ -78,7 +78,7 @@ static int scene_options(const char *cmd, const synth_args *a, vvs_scene_opts *o
     long n;
     memset(o, 0, sizeof *o);
     o->nviews = 12;
-    o->noise_px = 0.2;
+    o->noise_px = VVS_R(0.2);
     o->seed = 2001;
     o->width = 640;
     o->height = 480;
@@ -103,7 +103,7 @@ static int scene_options(const char *cmd, const synth_args *a, vvs_scene_opts *o
             cli_error(cmd, "--noise: a number >= 0, got '%s'", a->noise);
             return -1;
         }
-        o->noise_px = (double)x;
+        o->noise_px = (vvs_real)x;
     }
     if (a->seed) {
         if (cli_parse_long(a->seed, 0, 2147483647L, &n) != 0) {

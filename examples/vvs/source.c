@@ -109,7 +109,7 @@ static int apply_synth(const char *cmd, const src_args *a, vvs_source_synth *s)
             cli_error(cmd, "--speed: a factor in (0, 100], got '%s'", a->speed);
             return -1;
         }
-        s->motion.speed = (double)x;
+        s->motion.speed = (vvs_real)x;
     }
     return 0;
 }
@@ -135,7 +135,7 @@ int src_args_apply(const char *cmd, const src_args *a, src_config *c)
             return -1;
         }
         c->c.fps = (uint32_t)n;
-        c->c.synth.motion.fps = (double)n;
+        c->c.synth.motion.fps = (vvs_real)n;
     }
     if ((a->noise || a->blur || a->seed || a->speed || a->supersample) &&
         c->kind != VVS_SOURCE_SYNTHETIC) {

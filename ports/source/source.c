@@ -67,11 +67,11 @@ static vvs_err synth_param(const char *p, size_t len, vvs_source_synth *sy, vvs_
         else if (ok && KEY("blur"))
             sy->render.blur_sigma = (vvs_real)x;
         else if (ok && KEY("speed"))
-            sy->motion.speed = x;
+            sy->motion.speed = (vvs_real)x;
         else if (ok && KEY("distance"))
-            sy->motion.distance = x;
+            sy->motion.distance = (vvs_real)x;
         else if (ok)
-            sy->motion.max_tilt_deg = x;
+            sy->motion.max_tilt_deg = (vvs_real)x;
     } else {
         ok = 0;
     }
@@ -176,7 +176,7 @@ static vvs_err open_synthetic(vvs_source *s, const char *arg, const vvs_source_c
     want->height = h;
     want->buffers = 2;
     if (!want->rate_num) {
-        want->rate_num = sy.motion.fps > 0.0 ? (uint32_t)(sy.motion.fps + 0.5) : 30u;
+        want->rate_num = sy.motion.fps > VVS_R(0.0) ? (uint32_t)(sy.motion.fps + VVS_R(0.5)) : 30u;
         want->rate_den = 1;
     }
     memset(&got, 0, sizeof got);

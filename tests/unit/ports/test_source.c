@@ -135,7 +135,7 @@ static void test_synthetic_params(void **state)
                      VVS_OK);
     assert_true(src.scene.render.noise_sigma == VVS_R(0.0));
     assert_int_equal((int)src.scene.render.seed, 7);
-    assert_true(src.scene.motion.speed == 2.0);
+    assert_true(src.scene.motion.speed == VVS_R(2.0));
     vvs_source_close(&src);
     assert_int_equal(vvs_source_open(&src, "synthetic:bogus=1", &c, &d), VVS_ERR_INVALID);
     assert_non_null(strstr(d.msg, "bogus"));
