@@ -38,7 +38,6 @@ LCMOD := $(BUILDDIR)/vvs-libcamera.so
 LCMOD_OBJ := $(patsubst ports/libcamera/%.cpp,$(BUILDDIR)/lcmod/%.o,$(LIBCAMERA_SRC))
 ifeq ($(VVS_WITH_LIBCAMERA),1)
 $(CLI): $(LCMOD)
-$(CLI): private CPPFLAGS += -DVVS_WITH_LIBCAMERA
 all: $(LCMOD)
 # clang's UBSan runtime has its C++ half (the port's vptr checks) only when
 # asked for, as the tool is linked as C
@@ -54,12 +53,6 @@ $(BUILDDIR)/lcmod/%.o: ports/libcamera/%.cpp
 $(LCMOD): $(LCMOD_OBJ)
 	$(CXX) -shared $(LDFLAGS) $(LCMOD_OBJ) $(LIBCAMERA_LIBS) -o $@
 -include $(LCMOD_OBJ:.o=.d)
-ifeq ($(VVS_WITH_TURBOJPEG),1)
-$(CLI): private CPPFLAGS += -DVVS_WITH_TURBOJPEG
-endif
-ifeq ($(VVS_WITH_PNG),1)
-$(CLI): private CPPFLAGS += -DVVS_WITH_PNG
-endif
 
 # Unit tests of imgfile link its libraries.
 $(BUILDDIR)/tests/test_imgfile: TEST_CPPFLAGS += $(IMAGE_IO_DEFS)
