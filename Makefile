@@ -121,13 +121,17 @@ $(BUILDDIR)/tests/test_pose_engine: TEST_CPPFLAGS += -fno-tree-vectorize
 TEST_LAYER_LIBS_core = $(LIB)
 TEST_LAYER_LIBS_host = $(HOSTLIB) $(LIB) $(IMAGE_IO_LDLIBS)
 TEST_LAYER_LIBS_ports = $(PORTSLIB) $(HOSTLIB) $(LIB) $(sort $(PORTS_LDLIBS) $(IMAGE_IO_LDLIBS))
+# C++ tests (Eigen) keep line tables only: full debug information for Eigen's
+# templates doubled their compile time (test_reference.cpp: 77 s at -O2 -g,
+# 42 s at -O2 -g1, gcc 12), in every configuration of `make check`.
+TEST_CXXFLAGS := $(if $(filter 1,$(DEBUG)),,-g1)
 define test_layer_rules
 $(BUILDDIR)/tests/%: tests/unit/$(1)/%.c $(TEST_SUPPORT_OBJ) $(filter %.a,$(TEST_LAYER_LIBS_$(1)))
 	@mkdir -p $$(@D)
 	$$(CC) $$(CPPFLAGS) $$(TEST_CPPFLAGS) $$(CFLAGS) -Wno-missing-prototypes $$< $(TEST_SUPPORT_OBJ) $$(TEST_LAYER_LIBS_$(1)) $$(LDFLAGS) $$(TEST_LIBS) -o $$@
 $(BUILDDIR)/tests/%: tests/unit/$(1)/%.cpp $(TEST_SUPPORT_OBJ) $(filter %.a,$(TEST_LAYER_LIBS_$(1)))
 	@mkdir -p $$(@D)
-	$$(CXX) $$(CPPFLAGS) $$(TEST_CPPFLAGS) $$(CXXFLAGS) $$< $(TEST_SUPPORT_OBJ) $$(TEST_LAYER_LIBS_$(1)) $$(LDFLAGS) $$(TEST_LIBS) -o $$@
+	$$(CXX) $$(CPPFLAGS) $$(TEST_CPPFLAGS) $$(CXXFLAGS) $$(TEST_CXXFLAGS) $$< $(TEST_SUPPORT_OBJ) $$(TEST_LAYER_LIBS_$(1)) $$(LDFLAGS) $$(TEST_LIBS) -o $$@
 endef
 $(foreach l,$(TEST_LAYERS),$(eval $(call test_layer_rules,$(l))))
 # The tests' old places (tests/unit/test_*, before the layer folders): a
