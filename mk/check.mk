@@ -10,9 +10,12 @@
 #
 # What each stage needs is installed by the first (deps): the groups of
 # mk/deps.mk that the suite uses.  On a fresh Debian 12 machine (root, make,
-# a C compiler) the whole suite took 36-42 minutes on 2 cores before the
-# camera-file peers joined the packages (README: the figures).
-CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double host-clang-float \
+# a C compiler) the whole suite must stay under 45 minutes on 2 cores.
+# host-clang-float is not in the list: san-clang-float builds the same
+# configuration (clang, float, -O2 -Werror) and runs every test under the
+# sanitizers, and host-gcc-float runs the float sweeps whole; run it with
+# `make check-stage-host-clang-float`.
+CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double \
   san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
   fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
   tool-aarch64 firmware footprint install

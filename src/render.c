@@ -10,6 +10,7 @@
 #include <string.h>
 #include "vvs/render.h"
 #include "vvs/rng.h"
+#include "camera_models.h"
 #include "detect_internal.h"
 #include "render_internal.h"
 
@@ -46,17 +47,12 @@ static int plane_point(const rctx *c, vvs_real u, vvs_real v, vvs_real *X, vvs_r
 {
     vvs_vec2 pix, xn;
     vvs_real dx, dy, dz, lam;
-    if (c->cam->model == VVS_MODEL_PERSPECTIVE) {
-        /* the model's undistortion in closed form, without the per-call
-         * validation (the camera was checked once) */
-        xn.x = (u - c->cam->p[VVS_P_U0]) / c->cam->p[VVS_P_PX];
-        xn.y = (v - c->cam->p[VVS_P_V0]) / c->cam->p[VVS_P_PY];
-    } else {
-        pix.x = u;
-        pix.y = v;
-        if (vvs_camera_undistort(c->cam, &pix, &xn) != VVS_OK)
-            return 0;
-    }
+    /* the model's undistortion without the per-call validation: the
+     * camera was checked once, and (u, v) is finite */
+    pix.x = u;
+    pix.y = v;
+    if (vvs__undistort(c->cam, &pix, &xn) != VVS_OK)
+        return 0;
     dx = c->M[0][0] * xn.x + c->M[0][1] * xn.y + c->M[0][2];
     dy = c->M[1][0] * xn.x + c->M[1][1] * xn.y + c->M[1][2];
     dz = c->M[2][0] * xn.x + c->M[2][1] * xn.y + c->M[2][2];

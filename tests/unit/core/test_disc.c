@@ -12,6 +12,7 @@
 #include <setjmp.h>
 #include <stdint.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
 #include "testutil.h"
@@ -48,6 +49,7 @@
 #define E2E_NOISE 2.0 /* grey levels */
 #endif
 #define E2E_SEEDS 4
+#define E2E_SEEDS_SHORT 2 /* VVS_TEST_SHORT=1 (sanitizers, qemu): the first two draws, same bounds */
 #define BIAS_MIN_PX 0.05    /* the test discs' centroid offset is real: at least this */
 #define TEST_PI 3.14159265358979323846
 #define NB 4096             /* boundary samples of the reference polygon */
@@ -908,25 +910,27 @@ static void test_rendered_calibration(void **state)
     static const char *const names[3] = {"chessboard", "circle grid as points", "circle grid as discs"};
     calib_err mean[3];
     double pose_mm[3] = {0, 0, 0}, rms = 0;
+    const char *sh = getenv("VVS_TEST_SHORT");
+    const int32_t seeds = sh && sh[0] == '1' ? E2E_SEEDS_SHORT : E2E_SEEDS;
     int32_t sd, i;
     (void)state;
     memset(mean, 0, sizeof mean);
-    for (sd = 0; sd < E2E_SEEDS; sd++) {
+    for (sd = 0; sd < seeds; sd++) {
         calib_err e[3];
         double pm[3], r;
         rendered_once((uint64_t)sd, e, pm, &r);
-        rms += r / E2E_SEEDS;
+        rms += r / seeds;
         for (i = 0; i < 3; i++) {
-            mean[i].k_px += e[i].k_px / E2E_SEEDS;
-            mean[i].model_px += e[i].model_px / E2E_SEEDS;
-            mean[i].rot_deg += e[i].rot_deg / E2E_SEEDS;
-            mean[i].trans_mm += e[i].trans_mm / E2E_SEEDS;
-            pose_mm[i] += pm[i] / E2E_SEEDS;
+            mean[i].k_px += e[i].k_px / seeds;
+            mean[i].model_px += e[i].model_px / seeds;
+            mean[i].rot_deg += e[i].rot_deg / seeds;
+            mean[i].trans_mm += e[i].trans_mm / seeds;
+            pose_mm[i] += pm[i] / seeds;
         }
     }
     print_message("rendered, 10 views, tilts 0-60 deg, brown lens, noise %.0f, blur 0.7, 9x6 at 25 mm, "
                   "mean over %d noise draws (reprojection RMS of the discs %.4f px):\n", E2E_NOISE,
-                  E2E_SEEDS, rms);
+                  (int)seeds, rms);
     for (i = 0; i < 3; i++)
         print_err(names[i], &mean[i]);
     print_message("  pose under the true camera, worst translation: chessboard %.3f mm, centroids "
