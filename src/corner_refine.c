@@ -42,13 +42,12 @@ static void gradients(const dm_view *m, int32_t ix, int32_t iy, int32_t R, int16
     }
 }
 
-/* w[u + R] = exp(-(u - q)^2 inv) for u in [-R, R], with three exp calls:
+/* w[u + R] = exp(-(u - q)^2 inv) for u in [-R, R], with two exp calls:
  * successive ratios are exp(-(2 (u - q) + 1) inv), themselves in the ratio
- * exp(-2 inv). */
-static void gauss(vvs_real q, int32_t R, vvs_real inv, vvs_real *w)
+ * c = exp(-2 inv) (the caller's: one per window). */
+static void gauss(vvs_real q, int32_t R, vvs_real inv, vvs_real c, vvs_real *w)
 {
     vvs_real d = (vvs_real)(-R) - q, r = dm_exp(-(VVS_R(2.0) * d + VVS_R(1.0)) * inv);
-    vvs_real c = dm_exp(VVS_R(-2.0) * inv);
     int32_t k;
     w[0] = dm_exp(-d * d * inv);
     for (k = 1; k < 2 * R + 1; k++) {
@@ -59,7 +58,7 @@ static void gauss(vvs_real q, int32_t R, vvs_real inv, vvs_real *w)
 
 /* One solve of the 2 x 2 system around (qx, qy) (pixels from the window's
  * centre): 1 and the new estimate in *nx, *ny; 0 if degenerate. */
-static int solve_once(const int16_t (*g)[2], int32_t R, int32_t hw, vvs_real qx,
+static int solve_once(const int16_t (*g)[2], int32_t R, int32_t hw, vvs_real c, vvs_real qx,
                       vvs_real qy, vvs_real *nx, vvs_real *ny)
 {
     vvs_real wu[2 * VVS__REFINE_MAX_WIN + 3], wv[2 * VVS__REFINE_MAX_WIN + 3];
@@ -68,8 +67,8 @@ static int solve_once(const int16_t (*g)[2], int32_t R, int32_t hw, vvs_real qx,
              b2 = VVS_R(0.0), inv = VVS_R(1.0) / (vvs_real)(hw * hw), det2;
     vvs_real lim = (vvs_real)(hw * hw) + VVS_R(0.5);
     int32_t u, v, n = 2 * R + 1;
-    gauss(qx, R, inv, wu);
-    gauss(qy, R, inv, wv);
+    gauss(qx, R, inv, c, wu);
+    gauss(qy, R, inv, c, wv);
     for (u = 0; u < n; u++)
         wuu[u] = wu[u] * (vvs_real)(u - R);
     for (v = 0; v < n; v++) {
@@ -123,13 +122,14 @@ int vvs__refine_corner(const dm_view *m, int32_t hw, int32_t max_iter, vvs_real 
     int32_t ix = (int32_t)dm_floor(*x + VVS_R(0.5)), iy = (int32_t)dm_floor(*y + VVS_R(0.5));
     int32_t R = hw + 1, it;
     vvs_real qx = *x - (vvs_real)ix, qy = *y - (vvs_real)iy;
+    vvs_real c = dm_exp(VVS_R(-2.0) * (VVS_R(1.0) / (vvs_real)(hw * hw))); /* solve_once's inv */
     if (ix - R - 1 < 0 || iy - R - 1 < 0 || ix + R + 1 >= m->w || iy + R + 1 >= m->h)
         return 0;
     gradients(m, ix, iy, R, g);
     for (it = 0; it < max_iter; it++) {
         vvs_real nx, ny;
         int done;
-        if (!solve_once((const int16_t(*)[2])g, R, hw, qx, qy, &nx, &ny))
+        if (!solve_once((const int16_t(*)[2])g, R, hw, c, qx, qy, &nx, &ny))
             return 0;
         if (vvs__fabs(nx) > (vvs_real)hw || vvs__fabs(ny) > (vvs_real)hw)
             return 0;
