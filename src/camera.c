@@ -236,6 +236,12 @@ vvs_err vvs_camera_undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec
 
 vvs_err vvs__undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn)
 {
+    return vvs__undistort_near(cam, pix, NULL, xn);
+}
+
+vvs_err vvs__undistort_near(const vvs_camera *cam, const vvs_vec2 *pix, const vvs_vec2 *start,
+                            vvs_vec2 *xn)
+{
     switch (cam->model) {
     case VVS_MODEL_RADIAL:
     case VVS_MODEL_WENG:
@@ -243,8 +249,9 @@ vvs_err vvs__undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn)
         return VVS_OK;
     case VVS_MODEL_BROWN:
     case VVS_MODEL_RATIONAL:
-        return VVS__MODEL_BUILT(cam->model) ? vvs__brown_undistort(cam->model, cam->p, pix, xn)
-                                            : VVS_ERR_UNSUPPORTED;
+        return VVS__MODEL_BUILT(cam->model)
+                   ? vvs__brown_undistort(cam->model, cam->p, pix, start, xn)
+                   : VVS_ERR_UNSUPPORTED;
     case VVS_MODEL_FISHEYE:
         return VVS__MODEL_BUILT(VVS_MODEL_FISHEYE) ? vvs__fisheye_undistort(cam->p, pix, xn)
                                                    : VVS_ERR_UNSUPPORTED;

@@ -111,7 +111,8 @@ int vvs__rational_in_domain(const vvs_real *p, const vvs_vec2 *xn)
     return radial_factor(p, 1, r2, &k, &dk) > VVS_R(0.0);
 }
 
-vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn)
+vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 *pix,
+                             const vvs_vec2 *start, vvs_vec2 *xn)
 {
     /* Newton on the 2x2 forward map from the distorted point; refuses
      * points past the fold (Jacobian determinant <= 0), where the model has
@@ -120,7 +121,7 @@ vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 
     const int rational = model == VVS_MODEL_RATIONAL;
     vvs_real txd = (pix->x - p[VVS_P_U0]) / p[VVS_P_PX];
     vvs_real tyd = (pix->y - p[VVS_P_V0]) / p[VVS_P_PY];
-    vvs_real x = txd, y = tyd;
+    vvs_real x = start ? start->x : txd, y = start ? start->y : tyd;
     vvs_real scale = VVS_R(1.0) + vvs__fabs(txd) + vvs__fabs(tyd);
     int32_t it;
     for (it = 0; it < 50; it++) {

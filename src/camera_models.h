@@ -48,8 +48,10 @@ void vvs__rational_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix,
                            vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
 /* 1 when the rational denominator is > 0 at xn (the model is a lens there). */
 int vvs__rational_in_domain(const vvs_real *p, const vvs_vec2 *xn);
-/* model: VVS_MODEL_BROWN or VVS_MODEL_RATIONAL. */
-vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn);
+/* model: VVS_MODEL_BROWN or VVS_MODEL_RATIONAL; Newton from start (a
+ * normalised point near the answer), NULL: from the distorted point. */
+vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 *pix,
+                             const vvs_vec2 *start, vvs_vec2 *xn);
 
 void vvs__fisheye_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix,
                           vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
@@ -58,5 +60,10 @@ vvs_err vvs__fisheye_undistort(const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 
 
 /* vvs_camera_undistort without argument checks (callers checked cam). */
 vvs_err vvs__undistort(const vvs_camera *cam, const vvs_vec2 *pix, vvs_vec2 *xn);
+/* The same, the iterative models starting from start (a normalised point
+ * near the answer, e.g. a neighbouring pixel's; NULL: their own start):
+ * the same answer to the iteration's tolerance, in fewer iterations. */
+vvs_err vvs__undistort_near(const vvs_camera *cam, const vvs_vec2 *pix, const vvs_vec2 *start,
+                            vvs_vec2 *xn);
 
 #endif

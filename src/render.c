@@ -39,19 +39,55 @@ typedef struct rctx {
     int32_t w;             /* frame width, pixels */
     int32_t nact;          /* clutter items near the current row: */
     uint16_t *act;         /* their indices, increasing (cl->n entries) */
+    struct near_pix *near; /* the last undistorted pixel (rendering order);
+                            * NULL: the model's undistortion does not iterate */
 } rctx;
+
+/* A pixel (u, v) and its normalised point xn: the start of the next
+ * pixel's undistortion when it is within NEAR_PX (the pixels are visited
+ * along rows, so nearly always), moved by the pinhole part of the step. */
+struct near_pix {
+    vvs_real u, v;
+    vvs_vec2 xn;
+    int ok;
+};
+#define NEAR_PX VVS_R(2.0)
+
+/* The normalised point xn of pixel (u, v), by the model's undistortion
+ * without the per-call validation (the camera was checked once, (u, v) is
+ * finite), started from the last pixel's when it is near; 0 if it failed. */
+static int undistort_at(const rctx *c, vvs_real u, vvs_real v, vvs_vec2 *xn)
+{
+    struct near_pix *np = c->near;
+    vvs_vec2 pix, s;
+    int ok = 0;
+    pix.x = u;
+    pix.y = v;
+    if (!np)
+        return vvs__undistort(c->cam, &pix, xn) == VVS_OK;
+    if (np->ok && vvs__fabs(u - np->u) + vvs__fabs(v - np->v) <= NEAR_PX) {
+        s.x = np->xn.x + (u - np->u) / c->cam->p[VVS_P_PX];
+        s.y = np->xn.y + (v - np->v) / c->cam->p[VVS_P_PY];
+        ok = vvs__undistort_near(c->cam, &pix, &s, xn) == VVS_OK;
+    }
+    if (!ok)
+        ok = vvs__undistort(c->cam, &pix, xn) == VVS_OK;
+    np->ok = ok;
+    if (ok) {
+        np->u = u;
+        np->v = v;
+        np->xn = *xn;
+    }
+    return ok;
+}
 
 /* The point (X, Y) of the target plane seen at pixel (u, v); 0 if the ray
  * misses the plane (parallel, behind the camera, undistortion failed). */
 static int plane_point(const rctx *c, vvs_real u, vvs_real v, vvs_real *X, vvs_real *Y)
 {
-    vvs_vec2 pix, xn;
+    vvs_vec2 xn;
     vvs_real dx, dy, dz, lam;
-    /* the model's undistortion without the per-call validation: the
-     * camera was checked once, and (u, v) is finite */
-    pix.x = u;
-    pix.y = v;
-    if (vvs__undistort(c->cam, &pix, &xn) != VVS_OK)
+    if (!undistort_at(c, u, v, &xn))
         return 0;
     dx = c->M[0][0] * xn.x + c->M[0][1] * xn.y + c->M[0][2];
     dy = c->M[1][0] * xn.x + c->M[1][1] * xn.y + c->M[1][2];
@@ -275,6 +311,7 @@ vvs_err vvs__render(const vvs_target *t, const vvs_camera *cam, const vvs_pose *
 {
     vvs_render_opts o;
     rctx c;
+    struct near_pix near;
     vvs_err e;
     int32_t n, K, ss, w, h, W, nring, r, x, i;
     size_t need;
@@ -323,6 +360,8 @@ vvs_err vvs__render(const vvs_target *t, const vvs_camera *cam, const vvs_pose *
     gain = o.gain == VVS_R(0.0) ? DEFAULT_GAIN : o.gain;
     inv_ss2 = VVS_R(1.0) / (vvs_real)(ss * ss);
     setup_ctx(&c, t, cam, cMo, &o, cl, act);
+    near.ok = 0;
+    c.near = cam->model == VVS_MODEL_BROWN || cam->model == VVS_MODEL_RATIONAL ? &near : NULL;
     kern = work;
     ring = kern + nring;
     line = ring + (size_t)nring * (size_t)w;

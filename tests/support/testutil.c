@@ -83,3 +83,19 @@ double tu_worst(double a, double b)
         return a != a ? a : b;
     return a > b ? a : b;
 }
+
+double tu_rot_angle(const vvs_mat3 *A, const vvs_mat3 *B)
+{
+    double r[3][3], sx, sy, sz;
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            r[i][j] = 0;
+            for (k = 0; k < 3; k++)
+                r[i][j] += (double)A->m[i][k] * (double)B->m[j][k];
+        }
+    sx = r[2][1] - r[1][2];
+    sy = r[0][2] - r[2][0];
+    sz = r[1][0] - r[0][1];
+    return atan2(0.5 * sqrt(sx * sx + sy * sy + sz * sz), 0.5 * (r[0][0] + r[1][1] + r[2][2] - 1.0));
+}

@@ -24,5 +24,9 @@ double tu_rel(double a, double b, double floor);
  * would drop a NaN error and pass). Out of line on purpose: gcc 12 for
  * aarch64 crashes vectorising fmax reductions over widened floats. */
 double tu_worst(double a, double b);
+/* The angle of the rotation A B^T, radians, in double (atan2 of its axis
+ * part and its trace part): exact for small angles, where the acos of a
+ * float trace rounds to 0. */
+double tu_rot_angle(const vvs_mat3 *A, const vvs_mat3 *B);
 
 #endif

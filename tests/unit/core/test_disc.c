@@ -402,24 +402,11 @@ static int synth_view(const vvs_camera *cam, const vvs_pose *P, double noise, vv
 static void pose_diff(const vvs_pose *a, const vvs_pose *b, double *dt, double *dr)
 {
     vvs_real va[6], vb[6];
-    vvs_pose rel;
-    vvs_mat3 Rt;
-    int32_t i, j, k;
-    double tr;
     assert_int_equal(vvs_pose_to_vec(a, va), VVS_OK);
     assert_int_equal(vvs_pose_to_vec(b, vb), VVS_OK);
     *dt = sqrt(pow((double)(va[0] - vb[0]), 2) + pow((double)(va[1] - vb[1]), 2) +
                pow((double)(va[2] - vb[2]), 2));
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            Rt.m[i][j] = b->R.m[j][i];
-    memset(&rel, 0, sizeof rel);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++)
-                rel.R.m[i][j] += a->R.m[i][k] * Rt.m[k][j];
-    tr = (double)(rel.R.m[0][0] + rel.R.m[1][1] + rel.R.m[2][2]);
-    *dr = acos(tu_worst(-1.0, fmin(1.0, (tr - 1) / 2)));
+    *dr = tu_rot_angle(&a->R, &b->R);
 }
 
 static vvs_disc g_discs[NV][NPT];
