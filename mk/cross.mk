@@ -49,12 +49,21 @@ CROSS_TIMEOUT ?= 900
 #   test_detect_chessboard, test_detect_circles  their rendered sweeps take
 #              minutes under qemu-user (190 s for the chessboard) in each of
 #              the cross configurations; run them with CROSS_SKIP=.
+#   CROSS_ONCE  run in one cross configuration only, CROSS_ONCE_IN (aarch64
+#              float, a Raspberry Pi class board's): most of their time is
+#              the renderer's frames (qemu-user, aarch64 double, thinned:
+#              test_track 179 s, test_render 74 s, test_render_effects 33 s,
+#              test_source 26 s), while the core arithmetic they use is
+#              checked in every configuration by the other tests.
 # test_v4l2 runs: its real-syscall case ioctl()s /dev/null, which qemu-user
 # answers with ENOSYS (it does not translate V4L2 ioctls) where a kernel says
 # ENOTTY; the port maps both to VVS_ERR_UNSUPPORTED.
 CROSS_SKIP ?= test_detect_chessboard test_detect_circles
+CROSS_ONCE ?= test_track test_render test_render_effects test_source
+CROSS_ONCE_IN ?= build/aarch64-float
 CROSS_ARMHF_REALS ?= double
-CROSS_TEST_C = $(foreach f,$(TEST_C),$(if $(filter $(CROSS_SKIP),$(basename $(notdir $(f)))),,$(f)))
+# $(call cross_test_c,builddir): the C unit tests of that cross build
+cross_test_c = $(foreach f,$(TEST_C),$(if $(filter $(CROSS_SKIP) $(if $(filter $(1),$(CROSS_ONCE_IN)),,$(CROSS_ONCE)),$(basename $(notdir $(f)))),,$(f)))
 
 ifeq ($(VVS_FMA),1)
 CFLAGS += -ffp-contract=fast
@@ -71,7 +80,7 @@ cross_test = $(MAKE) --no-print-directory test \
   VVS_REAL=$(4) BUILDDIR=$(5) SAN=0 DEBUG=0 \
   EXEC="env VVS_TEST_EMULATED=1 timeout $(CROSS_TIMEOUT) $(2) -L $(3)" \
   VVS_WITH_TURBOJPEG=0 VVS_WITH_LIBCAMERA=0 \
-  TEST_C="$(CROSS_TEST_C)" \
+  TEST_C="$(call cross_test_c,$(5))" \
   $(if $(shell command -v $(1)g++ 2>/dev/null),,TEST_CXX=) $(6)
 
 CROSS_AARCH64_REALS ?= double float
