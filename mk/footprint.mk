@@ -117,3 +117,9 @@ check-footprint: $(FP_BUILD)/$(FP_BUDGET_TARGET)/sizes.txt check-footprint-confi
 	echo "vvs_pose_solve alone on $(FP_BUDGET_TARGET): flash $$flash B (budget $(FP_BUDGET_POSE_FLASH)), stack $$stack B (budget $(FP_BUDGET_POSE_STACK))"; \
 	[ "$$flash" -le $(FP_BUDGET_POSE_FLASH) ] && [ "$$stack" -le $(FP_BUDGET_POSE_STACK) ] || \
 	  { echo "check-footprint: over budget"; exit 1; }
+	@# a single-precision FPU runs the float core without soft double (the
+	@# run-time's __aeabi_d* helpers, __aeabi_f2d and the like)
+	@d=$$($(FP_CC_m4f)nm -u $(FP_BUILD)/m4f-float/libvvs.a | awk '$$2 ~ /^__aeabi_([a-z]*2d|d[a-z0-9]*)$$/ {print $$2}' | sort -u | tr '\n' ' '); \
+	[ -z "$$d" ] || { echo "check-footprint: the m4f-float core calls soft double: $$d"; exit 1; }; \
+	echo "m4f-float core: no soft-double call"
+

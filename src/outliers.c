@@ -19,9 +19,9 @@ vvs_err vvs_flag_outliers(const vvs_real *rms_px, const int32_t *valid, int32_t 
                           const vvs_outlier_opts *opts, vvs_real *work, size_t work_len,
                           int32_t *flags, int32_t *count)
 {
-    double ratio = opts && opts->ratio > 0.0 ? opts->ratio : VVS_OUTLIER_RATIO;
-    double min_px = opts && opts->min_px > 0.0 ? opts->min_px : VVS_OUTLIER_MIN_PX;
-    double med;
+    vvs_real ratio = opts && opts->ratio > VVS_R(0.0) ? opts->ratio : VVS_OUTLIER_RATIO;
+    vvs_real min_px = opts && opts->min_px > VVS_R(0.0) ? opts->min_px : VVS_OUTLIER_MIN_PX;
+    vvs_real med;
     int32_t i, m = 0;
     if (!rms_px || !flags || !count || n < 0 || (n > 0 && !work))
         return VVS_ERR_INVALID;
@@ -36,9 +36,9 @@ vvs_err vvs_flag_outliers(const vvs_real *rms_px, const int32_t *valid, int32_t 
     if (m < 3) /* no meaningful median */
         return VVS_OK;
     sort_reals(work, m);
-    med = m % 2 ? (double)work[m / 2] : 0.5 * ((double)work[m / 2 - 1] + (double)work[m / 2]);
+    med = m % 2 ? work[m / 2] : VVS_R(0.5) * (work[m / 2 - 1] + work[m / 2]);
     for (i = 0; i < n; i++) {
-        double r = (double)rms_px[i];
+        vvs_real r = rms_px[i];
         if ((!valid || valid[i]) && r > ratio * med && r > min_px) {
             flags[i] = 1;
             (*count)++;

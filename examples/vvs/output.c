@@ -96,8 +96,8 @@ void cli_print_human(FILE *f, const cli_result *r)
     }
     if (r->n_outliers > 0)
         fprintf(f, "\n%d outlier view%s (rms above %g x the median view rms and %g px)%s\n",
-                (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", VVS_OUTLIER_RATIO,
-                VVS_OUTLIER_MIN_PX,
+                (int)r->n_outliers, r->n_outliers == 1 ? "" : "s", (double)VVS_OUTLIER_RATIO,
+                (double)VVS_OUTLIER_MIN_PX,
                 r->n_dropped > 0 ? ": left out of the final solve" : "; --drop-outliers leaves them out");
     if (r->quality)
         cli_print_quality(f, r->quality);

@@ -19,12 +19,12 @@
 extern "C" {
 #endif
 
-#define VVS_OUTLIER_RATIO 3.0   /* default ratio to the median */
-#define VVS_OUTLIER_MIN_PX 0.2  /* default floor, pixels */
+#define VVS_OUTLIER_RATIO VVS_R(3.0)  /* default ratio to the median */
+#define VVS_OUTLIER_MIN_PX VVS_R(0.2) /* default floor, pixels */
 
 typedef struct vvs_outlier_opts {
-    double ratio;  /* x the median view RMS; 0 -> VVS_OUTLIER_RATIO */
-    double min_px; /* pixels; 0 -> VVS_OUTLIER_MIN_PX */
+    vvs_real ratio;  /* x the median view RMS; 0 -> VVS_OUTLIER_RATIO */
+    vvs_real min_px; /* pixels; 0 -> VVS_OUTLIER_MIN_PX */
 } vvs_outlier_opts;
 
 /* rms_px[n]: each view's RMS error (pixels); valid[n] (may be NULL: all):

@@ -20,13 +20,13 @@ extern "C" {
 
 /* Mean distance, pixels, between the image points a[k] and b[k], k < n.
  * VVS_ERR_INVALID for NULL or n < 1. */
-vvs_err vvs_views_mean_move(const vvs_point *a, const vvs_point *b, int32_t n, double *move_px);
+vvs_err vvs_views_mean_move(const vvs_point *a, const vvs_point *b, int32_t n, vvs_real *move_px);
 
 /* The smallest mean move from pts[n] to any of the nkept views stored one
  * after the other in kept[nkept * n] (+inf when nkept is 0), and whether
  * pts is new: *is_new = nearest >= min_move_px.  Either output may be NULL. */
 vvs_err vvs_views_nearest(const vvs_point *pts, int32_t n, const vvs_point *kept, int32_t nkept,
-                          double min_move_px, double *nearest_px, int32_t *is_new);
+                          vvs_real min_move_px, vvs_real *nearest_px, int32_t *is_new);
 
 #ifdef __cplusplus
 }

@@ -55,7 +55,7 @@ static vvs_err take_frame(const vvs_source_frame *f, const vvs_target *t, const 
     }
     st->found++;
     /* the views of out are stored one after the other, n points each */
-    vvs_views_nearest(pts, n, out->pts, out->nviews, o->min_move_px, NULL, &is_new);
+    vvs_views_nearest(pts, n, out->pts, out->nviews, (vvs_real)o->min_move_px, NULL, &is_new);
     if (!is_new) {
         st->duplicates++;
         return VVS_OK;

@@ -422,7 +422,7 @@ static void test_calib_start_guess(void **state)
 static void test_views_nearest(void **state)
 {
     vvs_point a[2], b[4];
-    double m;
+    vvs_real m;
     int32_t is_new;
     (void)state;
     memset(a, 0, sizeof a);
@@ -432,16 +432,16 @@ static void test_views_nearest(void **state)
     b[3].img.x = VVS_R(3.0);
     b[3].img.y = VVS_R(4.0);
     assert_int_equal(vvs_views_mean_move(a, b + 2, 2, &m), VVS_OK);
-    assert_true(m == 5.0);
-    assert_int_equal(vvs_views_nearest(a, 2, b + 2, 1, 5.0, &m, &is_new), VVS_OK);
+    assert_true(m == VVS_R(5.0));
+    assert_int_equal(vvs_views_nearest(a, 2, b + 2, 1, VVS_R(5.0), &m, &is_new), VVS_OK);
     assert_true(is_new); /* exactly at the threshold: new */
-    assert_int_equal(vvs_views_nearest(a, 2, b, 2, 1.0, &m, &is_new), VVS_OK);
-    assert_true(m == 0.0);
+    assert_int_equal(vvs_views_nearest(a, 2, b, 2, VVS_R(1.0), &m, &is_new), VVS_OK);
+    assert_true(m == VVS_R(0.0));
     assert_false(is_new);
-    assert_int_equal(vvs_views_nearest(a, 2, NULL, 0, 1.0, &m, &is_new), VVS_OK);
+    assert_int_equal(vvs_views_nearest(a, 2, NULL, 0, VVS_R(1.0), &m, &is_new), VVS_OK);
     assert_true(is_new);
     assert_true(isinf(m));
-    assert_int_equal(vvs_views_nearest(a, 0, b, 1, 1.0, &m, &is_new), VVS_ERR_INVALID);
+    assert_int_equal(vvs_views_nearest(a, 0, b, 1, VVS_R(1.0), &m, &is_new), VVS_ERR_INVALID);
 }
 
 static void test_outliers(void **state)
@@ -451,7 +451,7 @@ static void test_outliers(void **state)
     int32_t valid[5] = {1, 1, 1, 1, 0};
     int32_t flags[5], count;
     vvs_real work[5];
-    vvs_outlier_opts o = {10.0, 0.0};
+    vvs_outlier_opts o = {VVS_R(10.0), VVS_R(0.0)};
     (void)state;
     assert_int_equal(vvs_flag_outliers(rms, valid, 5, NULL, work, 5, flags, &count), VVS_OK);
     assert_int_equal(count, 1);
