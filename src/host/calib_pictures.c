@@ -198,6 +198,13 @@ static double nice_up(double x)
     return (m <= 1.0 ? 1.0 : m <= 2.0 ? 2.0 : m <= 5.0 ? 5.0 : 10.0) * p;
 }
 
+/* x > 0 rounded down to one significant digit. */
+static double digit_down(double x)
+{
+    double p = pow(10.0, floor(log10(x)));
+    return floor(x / p) * p;
+}
+
 /* sigma at image pixel (u, v), bilinear between the cell centres. */
 static double sample_map(const vvs_uncertainty_map *m, double u, double v)
 {
@@ -358,46 +365,78 @@ static int pinhole(const vvs_camera *cam, const vvs_vec2 *q, double *u, double *
     return 1;
 }
 
+#define FIELD_COLS 20 /* arrows of the distortion picture */
+#define FIELD_ROWS 15
+#define FIELD_MARGIN 3.0 /* canvas pixels between an arrow and the plot's frame */
+
+/* Grid point (i, j) of the distortion field and the shift d from the
+ * pinhole pixel of its ray to it (image pixels); 0 where it cannot be
+ * undistorted. */
+static int field_point(const vvs_camera *cam, int32_t i, int32_t j, vvs_vec2 *q, double d[2])
+{
+    double u, v;
+    q->x = (vvs_real)((i + 0.5) * cam->width / FIELD_COLS - 0.5);
+    q->y = (vvs_real)((j + 0.5) * cam->height / FIELD_ROWS - 0.5);
+    if (!pinhole(cam, q, &u, &v))
+        return 0;
+    d[0] = (double)q->x - u;
+    d[1] = (double)q->y - v;
+    return 1;
+}
+
+/* Largest gain g at which the arrow q +- g d / 2 keeps FIELD_MARGIN canvas
+ * pixels (s per image pixel) inside the image, on one axis (lo..hi). */
+static double fit_gain(double q, double d, double lo, double hi, double s)
+{
+    double room = fmin(q - lo, hi - q) - FIELD_MARGIN / s;
+    return fabs(d) > 1e-12 ? 2.0 * fmax(room, 0.0) / fabs(d) : HUGE_VAL;
+}
+
+/* The arrows' gain: true length (1), magnified (1-2-5) when the longest
+ * would be under 12 canvas pixels, shrunk (one digit) when one would leave
+ * the plot; *dmax the largest shift, image pixels. */
+static double field_gain(const vvs_camera *cam, double s, double *dmax)
+{
+    double fit = HUGE_VAL, gain, d[2], w = (double)cam->width - 0.5, h = (double)cam->height - 0.5;
+    int32_t i, j;
+    vvs_vec2 q;
+    *dmax = 0.0;
+    for (j = 0; j < FIELD_ROWS; j++)
+        for (i = 0; i < FIELD_COLS; i++)
+            if (field_point(cam, i, j, &q, d)) {
+                *dmax = fmax(*dmax, hypot(d[0], d[1]));
+                fit = fmin(fit, fmin(fit_gain((double)q.x, d[0], -0.5, w, s),
+                                     fit_gain((double)q.y, d[1], -0.5, h, s)));
+            }
+    gain = *dmax * s < 12.0 && *dmax > 1e-9 ? nice_up(12.0 / (*dmax * s)) : 1.0;
+    return gain > fit && fit > 0.0 ? digit_down(fit) : gain;
+}
+
 static vvs_err draw_distortion(const vvs_calib_pictures_in *in, vvs_canvas *c)
 {
     const vvs_camera *cam = in->cam;
     layout L;
-    int32_t i, j, n = 20, mrows = 15;
-    double dmax = 0.0, gain, x0, y0, x1, y1;
+    int32_t i, j;
+    double dmax, gain = field_gain(cam, PLOT_W / cam->width, &dmax), x0, y0, x1, y1, d[2];
     char sub[200];
     vvs_err e;
-    for (j = 0; j < mrows; j++)
-        for (i = 0; i < n; i++) {
-            vvs_vec2 q;
-            double u, v;
-            q.x = (vvs_real)((i + 0.5) * cam->width / n - 0.5);
-            q.y = (vvs_real)((j + 0.5) * cam->height / mrows - 0.5);
-            if (pinhole(cam, &q, &u, &v))
-                dmax = fmax(dmax, hypot((double)q.x - u, (double)q.y - v));
-        }
-    /* arrows at their true length, magnified when all are short */
-    gain = dmax * PLOT_W / cam->width < 12.0 && dmax > 1e-9 ? nice_up(12.0 / (dmax * PLOT_W / cam->width)) : 1.0;
     snprintf(sub, sizeof sub, "AT EACH PIXEL OF THE GRID, THE SHIFT FROM THE PINHOLE PIXEL OF ITS RAY TO THE "
              "OBSERVED ONE, X%g; LARGEST %.3G PX", gain, dmax);
     if ((e = start(c, &L, cam, PLOT_W, 0, "DISTORTION", sub)) != VVS_OK)
         return e;
-    for (j = 0; j < mrows; j++)
-        for (i = 0; i < n; i++) {
+    /* centred on the observed pixel; the gain keeps them inside the plot
+     * (the clip only where even no arrow would fit: a point on the frame) */
+    vvs_canvas_clip(c, L.ox, L.oy, L.ox + L.pw - 1, L.oy + L.ph - 1);
+    for (j = 0; j < FIELD_ROWS; j++)
+        for (i = 0; i < FIELD_COLS; i++) {
             vvs_vec2 q;
-            double u, v;
-            q.x = (vvs_real)((i + 0.5) * cam->width / n - 0.5);
-            q.y = (vvs_real)((j + 0.5) * cam->height / mrows - 0.5);
-            if (!pinhole(cam, &q, &u, &v))
+            if (!field_point(cam, i, j, &q, d))
                 continue;
-            /* centred on the observed pixel, so the field stays on the image */
-            to_canvas(&L, (double)q.x - 0.5 * gain * ((double)q.x - u), (double)q.y - 0.5 * gain * ((double)q.y - v),
-                      &x0, &y0);
-            to_canvas(&L, (double)q.x + 0.5 * gain * ((double)q.x - u), (double)q.y + 0.5 * gain * ((double)q.y - v),
-                      &x1, &y1);
-            vvs_canvas_clip(c, L.ox, L.oy, L.ox + L.pw - 1, L.oy + L.ph - 1);
+            to_canvas(&L, (double)q.x - 0.5 * gain * d[0], (double)q.y - 0.5 * gain * d[1], &x0, &y0);
+            to_canvas(&L, (double)q.x + 0.5 * gain * d[0], (double)q.y + 0.5 * gain * d[1], &x1, &y1);
             vvs_canvas_arrow(c, x0, y0, x1, y1, 5.0, 0x1F5FB4u);
-            vvs_canvas_clip(c, 0, 0, c->width - 1, c->height - 1);
         }
+    vvs_canvas_clip(c, 0, 0, c->width - 1, c->height - 1);
     to_canvas(&L, (double)cam->p[VVS_P_U0], (double)cam->p[VVS_P_V0], &x0, &y0);
     vvs_canvas_line(c, x0 - 8, y0, x0 + 8, y0, 0xD62728u);
     vvs_canvas_line(c, x0, y0 - 8, x0, y0 + 8, 0xD62728u);

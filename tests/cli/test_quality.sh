@@ -14,7 +14,9 @@
 #   the points per cell add up to the views' points; done agrees with the
 #   missing list (no border region, no uncertainty); the centre is better
 #   known than the corners;
-# - --report DIR: four PNG files and index.md naming the definition;
+# - --report DIR: four PNG files and index.md naming the definition; the
+#   distortion picture's arrows whole inside its plot (2 px clear of the
+#   frame: none past it, none cut by it);
 # - errors: --until-good without a stream, a bad --good-px, --report to a
 #   path that is a file: exit 2 with a message.
 set -u
@@ -55,6 +57,22 @@ run live 0 "$CLI" calibrate --target "$B" --synthetic smooth --frames 6 --min-mo
                 fail "report: $f.png is not a PNG"
             fi
         done
+        # distortion.png: every arrow (its colour) whole inside the plot frame
+        # (the longest dark rows and columns): not past it, not cut by it
+        if "$PY" -c '
+import sys, cv2, numpy as np
+a = cv2.imread(sys.argv[1]).astype(int)
+ink = np.all(a == (0x20, 0x20, 0x20), axis=-1)
+y0, y1 = sorted(np.argsort(ink.sum(axis=1))[-2:])
+x0, x1 = sorted(np.argsort(ink.sum(axis=0))[-2:])
+ys, xs = np.nonzero(np.all(a == (0xB4, 0x5F, 0x1F), axis=-1))
+ys, xs = ys[xs < x1 + 8], xs[xs < x1 + 8] # the legend sits right of the plot
+gap = min((xs - x0).min(), (x1 - xs).min(), (ys - y0).min(), (y1 - ys).min())
+assert gap >= 2, "an arrow %d px from the frame (%d..%d, %d..%d)" % (gap, x0, x1, y0, y1)
+' "$T/rep/distortion.png" >"$T/arrows.py" 2>&1; then ok; else
+            fail "distortion.png:"
+            sed 's/^/    /' "$T/arrows.py" | head -5
+        fi
         expect_in "$T/rep/index.md" "mean-pcam" index_def
         expect_in "$T/rep/index.md" "![uncertainty](uncertainty.png)" index_pic
     }

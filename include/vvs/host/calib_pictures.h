@@ -10,7 +10,9 @@
  *                    distance (mean-pcam), a colour scale with contour
  *                    levels;
  *   distortion.png   arrows from the pinhole pixel of a ray to the
- *                    observed one, over the image;
+ *                    observed one, over the image: true length, magnified
+ *                    when all are short, shrunk when one would leave the
+ *                    plot (the subtitle gives the factor);
  *   residuals.png    one panel per view: its points and their residual
  *                    vectors (model minus observed) magnified;
  *   index.md         the numbers and the pictures.

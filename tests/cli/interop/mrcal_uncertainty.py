@@ -29,8 +29,8 @@ Prints one line per map: ratio vvs / mrcal over the grid (median, min, max),
 the worst absolute difference (px), the four image corners; a line with the
 solutions' difference.  With the environment variables MED_TOL (median
 ratio within 1 +- MED_TOL), WORST_TOL (every cell's ratio within 1 +-
-WORST_TOL) and SOL_TOL (relative intrinsics difference), exits 1 when a
-bound fails.
+WORST_TOL) and SOL_TOL (relative intrinsics difference), exits 3 when a
+bound fails (1: bad input).
 """
 import json
 import os
@@ -64,14 +64,14 @@ def board_grid(pts):
     if np.any(np.abs(allp[:, 2]) > 1e-12):
         sys.exit("mrcal_uncertainty.py: the object points are not planar (Z != 0)")
     xy = allp[:, :2]
-    d = np.abs(np.diff(np.unique(np.round(xy[:, 0], 9))))
+    d = np.abs(np.diff(np.unique(np.round(xy[:, 0], 6)))) # micrometres
     s = d[d > 1e-9].min()
     cols = int(round((xy[:, 0].max()) / s)) + 1
     rows = int(round((xy[:, 1].max()) / s)) + 1
     idx = {}
     for name, p in pts.items():
         ij = np.round(p[:, :2] / s).astype(int)
-        if np.any(np.abs(ij * s - p[:, :2]) > 1e-9) or ij.min() < 0:
+        if np.any(np.abs(ij * s - p[:, :2]) > 1e-6 * s) or ij.min() < 0: # float builds write float
             sys.exit("mrcal_uncertainty.py: the object points are not on a grid at the origin")
         idx[name] = ij
     return s, cols, rows, idx
@@ -190,7 +190,7 @@ def main():
     if bad:
         print("mrcal_uncertainty.py: outside the bounds (MED_TOL %g, WORST_TOL %g, SOL_TOL %s)"
               % (med_tol, worst_tol, os.environ.get("SOL_TOL", "inf")))
-        sys.exit(1)
+        sys.exit(3)
 
 
 if __name__ == "__main__":
