@@ -37,8 +37,22 @@
 #define SYN_POSE 1e-8
 #define SYN_K_REL 1e-8
 #endif
-#define DIST_C_PX 0.05      /* distortion approximation: centroid, 30 px disc, Brown at the corner */
-#define DIST_MU_REL 0.02    /* and its moments */
+/* The distortion approximation against the distorted polygon
+ * (test_distortion_bound: discs 10-40 px, tilts 0-60 deg, centre to
+ * corners), centroid in pixels and moments relative, per lens; measured
+ * (double) brown 9.6e-4 px / 9.3e-4, fisheye 0.72 px / 1.3e-3, rational
+ * 0.61 px / 9.3e-4, the ~170-degree fisheye to 75 deg off axis 4.8 px /
+ * 0.060: BROWN is second order, FISHEYE and RATIONAL first order, whose
+ * error is as large as the centroid offset the disc model removes. */
+#define DIST_C_BROWN 2e-3
+#define DIST_MU_BROWN 2e-3
+#define DIST_C_FISHEYE 1.0
+#define DIST_MU_FISHEYE 3e-3
+#define DIST_C_RATIONAL 0.8
+#define DIST_MU_RATIONAL 2e-3
+#define DIST_C_WIDE 6.0
+#define DIST_MU_WIDE 0.08
+#define WIDE_FMAX 0.8 /* the wide fisheye's sweep: this fraction of the way to the corners */
 #define DET_C_RMS_PX 0.02    /* detector centroids against the exact ellipse, rendered, no noise */
 #define DET_MU_REL 0.05      /* detector moments against exact + blur^2, relative */
 #define E2E_VS_CB 1.5         /* rendered: the discs' errors within this factor of the chessboard's */
@@ -164,58 +178,132 @@ static void test_perspective_exact(void **state)
     assert_true(max_bias >= BIAS_MIN_PX);
 }
 
-/* Distortion: the local-affine approximation against the polygon of the
- * distorted boundary; 30 px discs (radius 15 px) from the centre to the
- * corner of the frame under the test's Brown lens (k1 = -0.21). */
+/* A pose putting the disc's centre at dist along the unit ray u (obj = 0),
+ * its normal tilted by tilt (deg) off the line of sight about the axis at
+ * azimuth az (deg) around the ray: the target frame's columns a, b, n. */
+static vvs_pose disc_pose(const double u[3], double dist, double tilt, double az)
+{
+    double e1[3], e2[3], w[3], n[3], b[3], t = tilt * TEST_PI / 180, c = az * TEST_PI / 180, s;
+    vvs_pose P;
+    int32_t i;
+    e1[0] = -u[2]; /* u x (0, 1, 0) */
+    e1[1] = 0;
+    e1[2] = u[0];
+    s = hypot(e1[0], e1[2]);
+    e1[0] /= s;
+    e1[2] /= s;
+    e2[0] = u[1] * e1[2];
+    e2[1] = u[2] * e1[0] - u[0] * e1[2];
+    e2[2] = -u[1] * e1[0];
+    for (i = 0; i < 3; i++)
+        w[i] = cos(c) * e1[i] + sin(c) * e2[i];
+    for (i = 0; i < 3; i++) /* u rotated by t about w: u cos t + (w x u) sin t */
+        n[i] = u[i] * cos(t) + (w[(i + 1) % 3] * u[(i + 2) % 3] - w[(i + 2) % 3] * u[(i + 1) % 3]) * sin(t);
+    for (i = 0; i < 3; i++)
+        b[i] = n[(i + 1) % 3] * w[(i + 2) % 3] - n[(i + 2) % 3] * w[(i + 1) % 3];
+    for (i = 0; i < 3; i++) {
+        P.R.m[i][0] = (vvs_real)w[i];
+        P.R.m[i][1] = (vvs_real)b[i];
+        P.R.m[i][2] = (vvs_real)n[i];
+    }
+    P.t.x = (vvs_real)(dist * u[0]);
+    P.t.y = (vvs_real)(dist * u[1]);
+    P.t.z = (vvs_real)(dist * u[2]);
+    return P;
+}
+
+/* The equivalent diameter of an image of moments mu: 4 det(mu)^(1/4),
+ * pixels (a circle of radius a has mu20 = mu02 = a^2 / 4). */
+static double mu_diameter(const double *mu) { return 4.0 * pow(mu[0] * mu[2] - mu[1] * mu[1], 0.25); }
+
+/* The distortion sweep's worst errors of one lens. */
+typedef struct sweep {
+    double c, mu, bias; /* pixels, relative, pixels */
+    double dmin, dmax;  /* image diameters covered, pixels */
+} sweep;
+
+/* The model against the polygon of the distorted boundary over cam's
+ * frame: disc centres from the principal point to fraction fmax of the way
+ * to two opposite corners (inset by 20 px), image diameters 10-40 px (the
+ * radius scaled so the polygon's equivalent diameter is the target), tilts
+ * 0-60 deg off the line of sight about the radial and the tangential axis.
+ * bias: the centroid's offset from the image of the disc's centre, what
+ * the disc model removes. */
+static sweep distortion_sweep(const vvs_camera *cam, double fmax)
+{
+    static const double diam[4] = {10, 20, 30, 40}, tilt[3] = {0, 30, 60}, az[2] = {0, 90};
+    sweep w = {0, 0, 0, 1e9, 0};
+    int32_t k, q, s, it, ia, j;
+    for (k = 0; k <= 8; k++)
+        for (q = 0; q < 4; q += 3) /* two opposite corners */
+            for (s = 0; s < 4; s++)
+                for (it = 0; it < 3; it++)
+                    for (ia = 0; ia < 2; ia++) {
+                        double f = fmax * k / 8.0, dist = 0.4, u[3], nrm, r;
+                        double cu = q & 1 ? cam->width - 20.0 : 20.0, cv = q & 2 ? cam->height - 20.0 : 20.0;
+                        vvs_vec2 pix, xn, pc;
+                        vvs_pose P;
+                        vvs_disc d;
+                        vvs_ellipse el;
+                        ref rf;
+                        pix.x = (vvs_real)((double)cam->p[VVS_P_U0] + f * (cu - (double)cam->p[VVS_P_U0]));
+                        pix.y = (vvs_real)((double)cam->p[VVS_P_V0] + f * (cv - (double)cam->p[VVS_P_V0]));
+                        assert_int_equal(vvs_camera_undistort(cam, &pix, &xn), VVS_OK);
+                        nrm = sqrt((double)xn.x * (double)xn.x + (double)xn.y * (double)xn.y + 1.0);
+                        u[0] = (double)xn.x / nrm;
+                        u[1] = (double)xn.y / nrm;
+                        u[2] = 1.0 / nrm;
+                        P = disc_pose(u, dist, tilt[it], az[ia] + 45.0 * q);
+                        r = diam[s] / 2 * dist / (double)cam->p[VVS_P_PX];
+                        d = disc_at(0.0, 0.0, r);
+                        disc_reference(cam, &P, &d, &rf);
+                        d.radius = (vvs_real)(r * diam[s] / mu_diameter(rf.mu));
+                        disc_reference(cam, &P, &d, &rf);
+                        assert_int_equal(vvs_disc_project(cam, &P, &d, &el, NULL), VVS_OK);
+                        w.c = tu_worst(w.c, hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
+                        for (j = 0; j < 3; j++)
+                            w.mu = tu_worst(w.mu, fabs((double)el.mu[j] - rf.mu[j]) / mu_scale(rf.mu));
+                        assert_int_equal(vvs_camera_observe(cam, &P, &d.obj, &pc), VVS_OK);
+                        w.bias = tu_worst(w.bias, hypot((double)pc.x - rf.cx, (double)pc.y - rf.cy));
+                        w.dmin = fmin(w.dmin, mu_diameter(rf.mu));
+                        w.dmax = tu_worst(w.dmax, mu_diameter(rf.mu));
+                    }
+    return w;
+}
+
+/* Distortion: the model (BROWN second order, FISHEYE and RATIONAL first
+ * order: vvs/disc.h) against the polygon of the distorted boundary, the
+ * test's lenses (tu_camera) and the ~170-degree fisheye of the demo scene
+ * out to 0.8 of the way to its corners (75 deg off the axis). */
 static void test_distortion_bound(void **state)
 {
-    vvs_camera cam;
-    int32_t k, it;
-    double worst_c = 0, worst_mu = 0, corner_c = 0;
+    static const double c_bound[4] = {DIST_C_BROWN, DIST_C_FISHEYE, DIST_C_RATIONAL, DIST_C_WIDE};
+    static const double mu_bound[4] = {DIST_MU_BROWN, DIST_MU_FISHEYE, DIST_MU_RATIONAL, DIST_MU_WIDE};
+    static const char *name[4] = {"brown", "fisheye", "rational", "fisheye ~170 deg"};
+    int32_t l;
     (void)state;
-    tu_camera(VVS_MODEL_BROWN, &cam);
-    for (k = 0; k <= 8; k++)
-        for (it = 0; it <= 2; it++) {
-            /* disc centre at fraction k / 8 of the way to the corner */
-            double f = k / 8.0, dist = 0.4, r = 15.0 * dist / 600.0;
-            double x = f * 0.5 * dist, y = f * 0.37 * dist;
-            vvs_pose P = look(x, y, dist, 30.0 * it, 20.0 * k, 0.0);
-            vvs_disc d;
-            vvs_ellipse el;
-            ref rf;
-            int32_t j;
-            /* the disc's centre at (x, y, dist) in the camera frame: obj = R^T (Xc - t) */
-            {
-                double Xc[3];
-                int32_t a;
-                Xc[0] = x - (double)P.t.x;
-                Xc[1] = y - (double)P.t.y;
-                Xc[2] = dist - (double)P.t.z;
-                d = disc_at(0.0, 0.0, r);
-                for (a = 0; a < 3; a++) {
-                    double s = (double)P.R.m[0][a] * Xc[0] + (double)P.R.m[1][a] * Xc[1] +
-                               (double)P.R.m[2][a] * Xc[2];
-                    if (a == 0)
-                        d.obj.x = (vvs_real)s;
-                    else if (a == 1)
-                        d.obj.y = (vvs_real)s;
-                    else
-                        d.obj.z = (vvs_real)s;
-                }
-            }
-            assert_int_equal(vvs_disc_project(&cam, &P, &d, &el, NULL), VVS_OK);
-            disc_reference(&cam, &P, &d, &rf);
-            worst_c = tu_worst(worst_c, hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
-            if (k == 8)
-                corner_c = tu_worst(corner_c, hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
-            for (j = 0; j < 3; j++)
-                worst_mu = tu_worst(worst_mu, fabs((double)el.mu[j] - rf.mu[j]) / mu_scale(rf.mu));
+    for (l = 0; l < 4; l++) {
+        vvs_camera cam;
+        sweep w;
+        if (l < 3) {
+            static const vvs_model m[3] = {VVS_MODEL_BROWN, VVS_MODEL_FISHEYE, VVS_MODEL_RATIONAL};
+            tu_camera(m[l], &cam);
+        } else {
+            vvs_scene_opts o;
+            memset(&o, 0, sizeof o);
+            o.model = VVS_MODEL_FISHEYE;
+            o.width = 640;
+            o.height = 480;
+            vvs_scene_truth_camera(&o, &cam);
         }
-    print_message("brown lens, 30 px discs: centroid within %.2e px of the distorted polygon's "
-                  "(%.2e px at the corner), moments within %.2e (relative)\n",
-                  worst_c, corner_c, worst_mu);
-    assert_true(worst_c <= DIST_C_PX);
-    assert_true(worst_mu <= DIST_MU_REL);
+        w = distortion_sweep(&cam, l < 3 ? 1.0 : WIDE_FMAX);
+        print_message("%s lens, discs of %.1f-%.1f px, tilts 0-60 deg, centre to corners: centroid within "
+                      "%.2e px of the distorted polygon's, moments within %.2e (relative); centroid "
+                      "offset from the projected centre up to %.3f px\n",
+                      name[l], w.dmin, w.dmax, w.c, w.mu, w.bias);
+        assert_true(w.c <= c_bound[l]);
+        assert_true(w.mu <= mu_bound[l]);
+    }
 }
 
 /* Relative difference of an analytic entry and its central difference:
