@@ -130,7 +130,9 @@ void vvs__disc_moment_rows(const vvs__disc_img *im, vvs_real LS[3][6])
 void vvs__disc_pixel(const vvs_camera *cam, const vvs__disc_img *im, const vvs_vec2 *obs, vvs_vec2 *pix,
                      vvs_real dxn[2][2], vvs_real jv[2][6], vvs_real dp[2][VVS_CAM_MAX_PARAMS])
 {
-    if (cam->model == VVS_MODEL_BROWN) {
+    /* a model left out never gets here (vvs_camera_check refused it), and
+     * the guard drops the brown kernel from such a build */
+    if (VVS__MODEL_BUILT(VVS_MODEL_BROWN) && cam->model == VVS_MODEL_BROWN) {
         vvs__disc_brown(cam->p, im, pix, dxn, jv, dp);
         return;
     }

@@ -7,7 +7,10 @@
  *    vvs_camera_check, vvs_camera_init, vvs_camera_project and
  *    vvs_pose_solve, outputs untouched.
  * 2. VVS_ROBUST: a robust pose solve runs when built in and is refused
- *    (VVS_ERR_UNSUPPORTED) when left out. */
+ *    (VVS_ERR_UNSUPPORTED) when left out.
+ * 3. VVS_MODELS on the disc path (vvs/disc.h): a model built in solves a
+ *    pose from discs at the truth; a model left out is refused by
+ *    vvs_disc_project and vvs_pose_solve_discs, outputs untouched. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -113,11 +116,72 @@ static void test_robust(void **state)
     print_message("VVS_ROBUST %d: robust pose solve %s\n", (int)VVS_ROBUST, e == VVS_OK ? "ran" : "refused");
 }
 
+/* The board's points as discs of radius 5 mm, observed at their modelled
+ * centroids under cam at the board's truth (a fixed point for the radial
+ * models, whose distortion is taken at the observed centroid). */
+static void disc_board(const vvs_camera *cam, vvs_disc d[NPT], vvs_pose *truth, vvs_pose *start)
+{
+    vvs_point pts[NPT];
+    int32_t k, i;
+    board(cam, pts, truth, start);
+    for (k = 0; k < NPT; k++) {
+        vvs_ellipse el;
+        memset(&d[k], 0, sizeof d[k]);
+        d[k].obj = pts[k].obj;
+        d[k].radius = VVS_R(0.005);
+        d[k].img = pts[k].img;
+        for (i = 0; i < 4; i++) {
+            assert_int_equal(vvs_disc_project(cam, truth, &d[k], &el, NULL), VVS_OK);
+            d[k].img = el.c;
+        }
+    }
+}
+
+static void test_disc_models(void **state)
+{
+    int32_t m, solved = 0;
+    (void)state;
+    for (m = 0; m < VVS_MODEL_COUNT; m++) {
+        vvs_camera cam;
+        vvs_disc d[NPT];
+        vvs_pose truth, pose;
+        if (!VVS__MODEL_BUILT(m)) {
+            vvs_camera probe;
+            vvs_ellipse el, keep_el;
+            vvs_pose keep;
+            tu_camera(VVS_MODEL_PERSPECTIVE, &cam);
+            disc_board(&cam, d, &truth, &pose);
+            probe = cam;
+            probe.model = (vvs_model)m;
+            memset(&el, 0x5a, sizeof el);
+            keep_el = el;
+            keep = pose;
+            assert_int_equal(vvs_disc_project(&probe, &truth, &d[0], &el, NULL), VVS_ERR_UNSUPPORTED);
+            assert_memory_equal(&keep_el, &el, sizeof el);
+            assert_int_equal(vvs_pose_solve_discs(&probe, NULL, 0, d, NPT, NULL, &pose, NULL),
+                             VVS_ERR_UNSUPPORTED);
+            assert_memory_equal(&keep, &pose, sizeof pose);
+            continue;
+        }
+        tu_camera((vvs_model)m, &cam);
+        disc_board(&cam, d, &truth, &pose);
+        assert_int_equal(vvs_pose_solve_discs(&cam, NULL, 0, d, NPT, NULL, &pose, NULL), VVS_OK);
+        assert_true(fabs((double)(pose.t.x - truth.t.x)) <= POSE_TOL &&
+                    fabs((double)(pose.t.z - truth.t.z)) <= POSE_TOL &&
+                    fabs((double)(pose.t.y - truth.t.y)) <= POSE_TOL &&
+                    fabs((double)(pose.R.m[0][2] - truth.R.m[0][2])) <= POSE_TOL);
+        solved++;
+    }
+    print_message("VVS_MODELS 0x%02x: pose from discs under %d of %d models\n", (unsigned)VVS_MODELS,
+                  (int)solved, (int)VVS_MODEL_COUNT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_models),
         cmocka_unit_test(test_robust),
+        cmocka_unit_test(test_disc_models),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
