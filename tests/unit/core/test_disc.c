@@ -312,14 +312,15 @@ static void test_distortion_bound(void **state)
  * of float pixels is all rounding). */
 static double rel_diff(double an, double fd, double scale) { return fabs(an - fd) / (fabs(fd) + scale); }
 
-/* The test's lenses: the four models and a Brown lens with strong
+/* The test's lenses: the six models and a Brown lens with strong
  * tangential and k3 terms (the tangential part of the second-order terms
  * is 1 % of the radial one on the default lens). */
-#define NLENS 5
+#define NLENS 7
 static void lens(int32_t l, vvs_camera *cam)
 {
     static const vvs_model models[NLENS] = {VVS_MODEL_PERSPECTIVE, VVS_MODEL_RADIAL, VVS_MODEL_WENG,
-                                            VVS_MODEL_BROWN, VVS_MODEL_BROWN};
+                                            VVS_MODEL_BROWN,       VVS_MODEL_BROWN,  VVS_MODEL_FISHEYE,
+                                            VVS_MODEL_RATIONAL};
     tu_camera(models[l], cam);
     if (l == 4) {
         cam->p[VVS_P_P1] = VVS_R(0.02);
