@@ -38,12 +38,24 @@
  * derivatives to third order in closed form (src/disc_brown.c); the radial
  * models map the perspective centroid to first order (their distortion is
  * taken at the observed pixel), and so, for now, do FISHEYE and RATIONAL
- * (their second-order terms are not in: expect the first-order map's bias,
- * measured below for BROWN, on strong lenses).  Against the polygon of the distorted
- * boundary (test_disc, 30 px discs, the test's Brown lens k1 = -0.21, from
- * the centre to the corner of a 640x480 frame) the centroid is within
- * 4e-5 px (8.5e-5 in float; 0.0875 px with the first-order map alone)
- * and the moments within 3e-4 (relative).  The interaction matrix is the
+ * (their second-order terms are not in).  Against the polygon of 4096
+ * distorted boundary samples (test_distortion_bound: discs of 10-40 px,
+ * tilted 0-60 deg off the line of sight, from the centre to two corners of
+ * a 640x480 frame, the test's lenses), the worst centroid error in pixels
+ * at 10 / 20 / 30 / 40 px, the moments' (relative), and the centroid's
+ * offset from the image of the disc's centre at 40 px (what a point
+ * model is off by), double:
+ *     BROWN (k1 = -0.21)      7.2e-5 9.7e-5 3.3e-4 9.5e-4 px, 9.3e-4; 0.62 px
+ *     FISHEYE (k1 = 0.045)    0.045  0.18   0.41   0.72 px,  1.3e-3; 0.58 px
+ *     RATIONAL (k1 0.35, k4 0.56) 0.037 0.15 0.33   0.59 px,  9.3e-4; 0.58 px
+ *     FISHEYE ~170 deg, to 75 deg off axis
+ *                             0.30   1.2    2.7    4.7 px,   0.058;  1.36 px
+ * (float within 1e-4 px of these; asserted: 2e-3 px / 2e-3, 1.0 px /
+ * 3e-3, 0.8 px / 2e-3, 6 px / 0.08).  Under FISHEYE and RATIONAL the
+ * first-order centroid is thus off by as much as the offset the disc
+ * model exists to remove (1.0-1.25 times it on the test lenses, 3.5 times
+ * on the wide fisheye): until their second-order terms are in, their discs are no
+ * better than centroids as points.  The interaction matrix is the
  * derivative of this whole model, the second-order terms included (their
  * derivatives in the centroid xc, in the moments Sigma through
  * d Sigma / d V, and in every distortion coefficient): exact for every

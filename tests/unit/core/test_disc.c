@@ -219,6 +219,7 @@ static double mu_diameter(const double *mu) { return 4.0 * pow(mu[0] * mu[2] - m
 /* The distortion sweep's worst errors of one lens. */
 typedef struct sweep {
     double c, mu, bias; /* pixels, relative, pixels */
+    double cd[4], bd[4]; /* c and bias per image diameter 10, 20, 30, 40 px */
     double dmin, dmax;  /* image diameters covered, pixels */
 } sweep;
 
@@ -232,7 +233,7 @@ typedef struct sweep {
 static sweep distortion_sweep(const vvs_camera *cam, double fmax)
 {
     static const double diam[4] = {10, 20, 30, 40}, tilt[3] = {0, 30, 60}, az[2] = {0, 90};
-    sweep w = {0, 0, 0, 1e9, 0};
+    sweep w = {0, 0, 0, {0, 0, 0, 0}, {0, 0, 0, 0}, 1e9, 0};
     int32_t k, q, s, it, ia, j;
     for (k = 0; k <= 8; k++)
         for (q = 0; q < 4; q += 3) /* two opposite corners */
@@ -260,11 +261,13 @@ static sweep distortion_sweep(const vvs_camera *cam, double fmax)
                         d.radius = (vvs_real)(r * diam[s] / mu_diameter(rf.mu));
                         disc_reference(cam, &P, &d, &rf);
                         assert_int_equal(vvs_disc_project(cam, &P, &d, &el, NULL), VVS_OK);
-                        w.c = tu_worst(w.c, hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
+                        w.cd[s] = tu_worst(w.cd[s], hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
+                        w.c = tu_worst(w.c, w.cd[s]);
                         for (j = 0; j < 3; j++)
                             w.mu = tu_worst(w.mu, fabs((double)el.mu[j] - rf.mu[j]) / mu_scale(rf.mu));
                         assert_int_equal(vvs_camera_observe(cam, &P, &d.obj, &pc), VVS_OK);
-                        w.bias = tu_worst(w.bias, hypot((double)pc.x - rf.cx, (double)pc.y - rf.cy));
+                        w.bd[s] = tu_worst(w.bd[s], hypot((double)pc.x - rf.cx, (double)pc.y - rf.cy));
+                        w.bias = tu_worst(w.bias, w.bd[s]);
                         w.dmin = fmin(w.dmin, mu_diameter(rf.mu));
                         w.dmax = tu_worst(w.dmax, mu_diameter(rf.mu));
                     }
@@ -299,8 +302,10 @@ static void test_distortion_bound(void **state)
         w = distortion_sweep(&cam, l < 3 ? 1.0 : WIDE_FMAX);
         print_message("%s lens, discs of %.1f-%.1f px, tilts 0-60 deg, centre to corners: centroid within "
                       "%.2e px of the distorted polygon's, moments within %.2e (relative); centroid "
-                      "offset from the projected centre up to %.3f px\n",
-                      name[l], w.dmin, w.dmax, w.c, w.mu, w.bias);
+                      "offset from the projected centre up to %.3f px; centroid at 10 / 20 / 30 / 40 px: "
+                      "%.2e / %.2e / %.2e / %.2e px (offsets %.3f / %.3f / %.3f / %.3f px)\n",
+                      name[l], w.dmin, w.dmax, w.c, w.mu, w.bias, w.cd[0], w.cd[1], w.cd[2], w.cd[3], w.bd[0],
+                      w.bd[1], w.bd[2], w.bd[3]);
         assert_true(w.c <= c_bound[l]);
         assert_true(w.mu <= mu_bound[l]);
     }
