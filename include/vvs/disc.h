@@ -45,7 +45,7 @@
  * at 10 / 20 / 30 / 40 px, the moments' (relative), and the centroid's
  * offset from the image of the disc's centre at 40 px (what a point
  * model is off by), double:
- *     BROWN (k1 = -0.21)      7.2e-5 9.7e-5 3.3e-4 9.5e-4 px, 9.3e-4; 0.62 px
+ *     BROWN (k1 = -0.21)      3.7e-6 5.9e-5 3.0e-4 9.5e-4 px, 9.3e-4; 0.62 px
  *     FISHEYE (k1 = 0.045)    0.045  0.18   0.41   0.72 px,  1.3e-3; 0.58 px
  *     RATIONAL (k1 0.35, k4 0.56) 0.037 0.15 0.33   0.59 px,  9.3e-4; 0.58 px
  *     FISHEYE ~170 deg, to 75 deg off axis
