@@ -71,6 +71,10 @@ FW_FIXED_OBJ := fixed_math fixed_accumulate fixed_step fixed_pose
 .PHONY: check-nofloat-fw $(addprefix check-firmware-fixed-,$(FW_FIXED_TARGETS))
 $(addprefix check-firmware-fixed-,$(FW_FIXED_TARGETS)): check-firmware-fixed-%: firmware-gen deps-targets
 	+$(fw_make_built) $(call fw_args,$*) run-fixed
+# A target's fixed-point run builds in its image's directory, so after the
+# image: under make -j the two sub-makes archived the same libvvs.a at once
+# (ld: "libvvs.a: file truncated", .ci/run at 52b3cb8).
+$(foreach t,$(filter $(FW_TARGETS),$(FW_FIXED_TARGETS)),$(eval check-firmware-fixed-$(t): firmware-$(t)))
 check-nofloat-fw: $(addprefix check-firmware-fixed-,$(FW_FIXED_TARGETS))
 	@set -e; $(foreach t,$(FW_FIXED_TARGETS),NM=$(call fw_cross,$(t))nm OBJDUMP=$(call fw_cross,$(t))objdump \
 	  sh tests/check_nofloat.sh $(FW_FIXED_OBJ:%=$(FW_BUILD)/$(t)/src/%.o) $(FW_BUILD)/$(t)/vvs_fixed.elf;)
