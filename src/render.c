@@ -39,8 +39,7 @@ typedef struct rctx {
     int32_t w;             /* frame width, pixels */
     int32_t nact;          /* clutter items near the current row: */
     uint16_t *act;         /* their indices, increasing (cl->n entries) */
-    struct near_pix *near; /* the last undistorted pixel (rendering order);
-                            * NULL: the model's undistortion does not iterate */
+    struct near_pix *near; /* the last undistorted pixel (rendering order) */
 } rctx;
 
 /* A pixel (u, v) and its normalised point xn: the start of the next
@@ -63,8 +62,6 @@ static int undistort_at(const rctx *c, vvs_real u, vvs_real v, vvs_vec2 *xn)
     int ok = 0;
     pix.x = u;
     pix.y = v;
-    if (!np)
-        return vvs__undistort(c->cam, &pix, xn) == VVS_OK;
     if (np->ok && vvs__fabs(u - np->u) + vvs__fabs(v - np->v) <= NEAR_PX) {
         s.x = np->xn.x + (u - np->u) / c->cam->p[VVS_P_PX];
         s.y = np->xn.y + (v - np->v) / c->cam->p[VVS_P_PY];
@@ -361,7 +358,7 @@ vvs_err vvs__render(const vvs_target *t, const vvs_camera *cam, const vvs_pose *
     inv_ss2 = VVS_R(1.0) / (vvs_real)(ss * ss);
     setup_ctx(&c, t, cam, cMo, &o, cl, act);
     near.ok = 0;
-    c.near = cam->model == VVS_MODEL_BROWN || cam->model == VVS_MODEL_RATIONAL ? &near : NULL;
+    c.near = &near; /* models that do not iterate ignore the start */
     kern = work;
     ring = kern + nring;
     line = ring + (size_t)nring * (size_t)w;
