@@ -18,28 +18,46 @@
 
 #define SERIES_R2 VVS_R(1e-2) /* r^2 below which a and b use their series */
 #define SERIES_TERMS 10       /* (1e-2)^10: far below the precision */
+#define SERIES_HI_R2 VVS_R(0.25) /* the same for the second and third derivatives */
+#define SERIES_HI_TERMS 34       /* 0.25^31 C(34, 3) / 69: below double's precision */
 #define FOLD_SLOPE VVS_R(1e-3) /* d theta_d / d theta at the edge of validity */
 #define FOLD_STEPS 64
 #define NEWTON_ITERS 80
 #define HALF_PI VVS_R(1.5707963267948966)
 
-/* a = atan(r) / r and b = a'(r) / r of r2 = r^2 */
-static void radial_factors(vvs_real r2, vvs_real *a, vvs_real *b)
+/* The Taylor coefficients at u = r^2 of a(u) = atan(r) / r to order n
+ * (c[j] = a^(j)(u) / j!, n <= 3).  a solves 2 u a' + a = 1 / (1 + u), so
+ * with w = 1 / (1 + u): a' = (w - a) / (2 u), a'' = (-w^2 - 3 a') / (2 u)
+ * and a''' = (2 w^3 - 5 a'') / (2 u), which cancel for small u; there the
+ * series c[j] = sum_k (-1)^k C(k, j) u^(k - j) / (2k + 1) is used (orders
+ * 0 and 1 below SERIES_R2, orders 2 and 3 below SERIES_HI_R2). */
+void vvs__fisheye_atan_series(vvs_real u, int32_t n, vvs_real c[4])
 {
-    if (r2 < SERIES_R2) {
-        vvs_real sa = VVS_R(0.0), sb = VVS_R(0.0);
-        int32_t k;
-        for (k = SERIES_TERMS; k >= 1; k--) {
-            vvs_real sign = (k & 1) ? VVS_R(-1.0) : VVS_R(1.0);
-            sa = sa * r2 + sign / (vvs_real)(2 * k + 1);
-            sb = sb * r2 + sign * (vvs_real)(2 * k) / (vvs_real)(2 * k + 1);
+    int series_lo = u < SERIES_R2, series_hi = u < SERIES_HI_R2;
+    int32_t j, k;
+    for (j = 0; j <= n; j++) {
+        int32_t terms = j < 2 ? SERIES_TERMS : SERIES_HI_TERMS;
+        vvs_real s = VVS_R(0.0);
+        if (!(j < 2 ? series_lo : series_hi))
+            continue;
+        for (k = terms; k >= j; k--) {
+            vvs_real sign = (k & 1) ? VVS_R(-1.0) : VVS_R(1.0), binom = VVS_R(1.0);
+            int32_t i;
+            for (i = 0; i < j; i++)
+                binom = binom * (vvs_real)(k - i) / (vvs_real)(i + 1);
+            s = s * u + sign * binom / (vvs_real)(2 * k + 1);
         }
-        *a = sa * r2 + VVS_R(1.0);
-        *b = sb;
-    } else {
-        vvs_real r = vvs__sqrt(r2), th = vvs__atan2(r, VVS_R(1.0));
-        *a = th / r;
-        *b = (r / (VVS_R(1.0) + r2) - th) / (r2 * r);
+        c[j] = s;
+    }
+    if (!series_lo) {
+        vvs_real r = vvs__sqrt(u), th = vvs__atan2(r, VVS_R(1.0));
+        c[0] = th / r;
+        c[1] = VVS_R(0.5) * ((r / (VVS_R(1.0) + u) - th) / (u * r));
+    }
+    if (n >= 2 && !series_hi) {
+        vvs_real w = VVS_R(1.0) / (VVS_R(1.0) + u), i2u = VVS_R(0.5) / u;
+        c[2] = VVS_R(0.5) * ((-w * w - VVS_R(3.0) * c[1]) * i2u);                 /* a'' / 2 */
+        c[3] = ((VVS_R(2.0) * w * w * w - VVS_R(10.0) * c[2]) * i2u) / VVS_R(6.0); /* a''' / 6 */
     }
 }
 
@@ -65,7 +83,12 @@ void vvs__fisheye_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix,
 {
     vvs_real x = xn->x, y = xn->y, r2 = x * x + y * y, a, b, t, P, dP, s, xd, yd;
     vvs_real px = p[VVS_P_PX], py = p[VVS_P_PY];
-    radial_factors(r2, &a, &b);
+    {
+        vvs_real c[4];
+        vvs__fisheye_atan_series(r2, 1, c);
+        a = c[0];
+        b = VVS_R(2.0) * c[1]; /* a'(r) / r */
+    }
     t = a * a * r2; /* theta^2 */
     P = poly(p, t, &dP);
     s = a * P;

@@ -55,6 +55,9 @@ vvs_err vvs__brown_undistort(vvs_model model, const vvs_real *p, const vvs_vec2 
 
 void vvs__fisheye_project(const vvs_real *p, const vvs_vec2 *xn, vvs_vec2 *pix,
                           vvs_real d_xn[2][2], vvs_real d_p[2][VVS_CAM_MAX_PARAMS]);
+/* Taylor coefficients c[0..n] (n <= 3) at u = r^2 of atan(r) / r, the
+ * factor of theta_d / r (c[j]: the j-th derivative in u over j!). */
+void vvs__fisheye_atan_series(vvs_real u, int32_t n, vvs_real c[4]);
 /* the validity rule of vvs/camera.h: VVS_ERR_BEHIND_CAMERA / NO_CONVERGENCE */
 vvs_err vvs__fisheye_undistort(const vvs_real *p, const vvs_vec2 *pix, vvs_vec2 *xn);
 

@@ -127,21 +127,48 @@ void vvs__disc_moment_rows(const vvs__disc_img *im, vvs_real LS[3][6])
     }
 }
 
+/* The radial models put their distortion d on the observed pixel: the
+ * ideal pixel is g(obs) = obs - d(obs), so the observed image moves by
+ * G^-1 per ideal pixel, G = dg / dobs, which is d pix / d (u0, v0) (the
+ * columns U0, V0 of q).  dxn (the ideal pixel's d / d xn) becomes G^-1 dxn,
+ * the map of the moments. */
+static void observed_map(vvs_real q[2][VVS_CAM_MAX_PARAMS], vvs_real dxn[2][2])
+{
+    vvs_real g00 = q[0][VVS_P_U0], g01 = q[0][VVS_P_V0], g10 = q[1][VVS_P_U0], g11 = q[1][VVS_P_V0];
+    vvs_real idet = VVS_R(1.0) / (g00 * g11 - g01 * g10), m[2][2];
+    int32_t j;
+    for (j = 0; j < 2; j++) {
+        m[0][j] = idet * (g11 * dxn[0][j] - g01 * dxn[1][j]);
+        m[1][j] = idet * (g00 * dxn[1][j] - g10 * dxn[0][j]);
+    }
+    for (j = 0; j < 2; j++) {
+        dxn[0][j] = m[0][j];
+        dxn[1][j] = m[1][j];
+    }
+}
+
 void vvs__disc_pixel(const vvs_camera *cam, const vvs__disc_img *im, const vvs_vec2 *obs, vvs_vec2 *pix,
                      vvs_real dxn[2][2], vvs_real jv[2][6], vvs_real dp[2][VVS_CAM_MAX_PARAMS])
 {
     /* a model left out never gets here (vvs_camera_check refused it), and
-     * the guard drops the brown kernel from such a build */
-    if (VVS__MODEL_BUILT(VVS_MODEL_BROWN) && cam->model == VVS_MODEL_BROWN) {
-        vvs__disc_brown(cam->p, im, pix, dxn, jv, dp);
+     * the guard drops the lens kernel from a build with none of its models */
+    if ((VVS__MODEL_BUILT(VVS_MODEL_BROWN) || VVS__MODEL_BUILT(VVS_MODEL_RATIONAL) ||
+         VVS__MODEL_BUILT(VVS_MODEL_FISHEYE)) &&
+        (cam->model == VVS_MODEL_BROWN || cam->model == VVS_MODEL_RATIONAL || cam->model == VVS_MODEL_FISHEYE)) {
+        vvs__disc_lens(cam, im, pix, dxn, jv, dp);
         return;
     }
-    vvs__project_model(cam, &im->xc, obs, pix, dxn, dp);
-    if (jv) {
-        int32_t i, j;
-        for (i = 0; i < 2; i++)
-            for (j = 0; j < 6; j++)
-                jv[i][j] = dxn[i][0] * im->L[0][j] + dxn[i][1] * im->L[1][j];
+    {
+        vvs_real lp[2][VVS_CAM_MAX_PARAMS], (*q)[VVS_CAM_MAX_PARAMS] = dp ? dp : lp;
+        vvs__project_model(cam, &im->xc, obs, pix, dxn, q);
+        if (jv) {
+            int32_t i, j;
+            for (i = 0; i < 2; i++)
+                for (j = 0; j < 6; j++)
+                    jv[i][j] = dxn[i][0] * im->L[0][j] + dxn[i][1] * im->L[1][j];
+        }
+        if (cam->model == VVS_MODEL_RADIAL || cam->model == VVS_MODEL_WENG)
+            observed_map(q, dxn);
     }
 }
 

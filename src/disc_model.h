@@ -25,15 +25,17 @@ void vvs__disc_moment_rows(const vvs__disc_img *im, vvs_real LS[3][6]);
 
 /* The modelled centroid pix of the disc image im under cam (obs: the
  * observed centroid, for the radial models): the model's image of xc plus,
- * for BROWN, the second-order terms.  dxn: the model's d pix / d xn at xc
- * (the local affine map of the moments).  jv (may be NULL; needs im's
- * rows): d pix / d V, 2x6; dp (may be NULL): d pix / d p.  Both exact,
- * the second-order terms' derivatives included. */
+ * for BROWN, RATIONAL and FISHEYE, the second-order terms.  dxn: the
+ * local affine map of the moments at xc, normalised to observed pixels
+ * (the model's d pix / d xn, but for RADIAL and WENG, whose distortion
+ * sits on the observed pixel, G^-1 times it, disc.c).  jv
+ * (may be NULL; needs im's rows): d pix / d V, 2x6; dp (may be NULL):
+ * d pix / d p.  Both exact, the second-order terms' derivatives included. */
 void vvs__disc_pixel(const vvs_camera *cam, const vvs__disc_img *im, const vvs_vec2 *obs, vvs_vec2 *pix,
                      vvs_real dxn[2][2], vvs_real jv[2][6], vvs_real dp[2][VVS_CAM_MAX_PARAMS]);
 
-/* vvs__disc_pixel for BROWN (p its parameters; disc_brown.c). */
-void vvs__disc_brown(const vvs_real *p, const vvs__disc_img *im, vvs_vec2 *pix, vvs_real dxn[2][2],
-                     vvs_real jv[2][6], vvs_real dp[2][VVS_CAM_MAX_PARAMS]);
+/* vvs__disc_pixel for BROWN, RATIONAL and FISHEYE (disc_lens.c). */
+void vvs__disc_lens(const vvs_camera *cam, const vvs__disc_img *im, vvs_vec2 *pix, vvs_real dxn[2][2],
+                    vvs_real jv[2][6], vvs_real dp[2][VVS_CAM_MAX_PARAMS]);
 
 #endif /* VVS_DISC_MODEL_H */

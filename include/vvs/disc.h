@@ -33,34 +33,36 @@
  * centroid of the distorted area is, to second order in the disc's size,
  *     f(c) + J Sigma grad(log |det J|) + (1/2) f''[Sigma],
  * the first-order map being off by terms of the size of f'' Sigma (the
- * square of the disc's image times the distortion's curvature).  For BROWN
- * the centroid includes both second-order terms, with the distortion's
- * derivatives to third order in closed form (src/disc_brown.c); the radial
- * models map the perspective centroid to first order (their distortion is
- * taken at the observed pixel), and so, for now, do FISHEYE and RATIONAL
- * (their second-order terms are not in).  Against the polygon of 4096
- * distorted boundary samples (test_distortion_bound: discs of 10-40 px,
- * tilted 0-60 deg off the line of sight, from the centre to two corners of
- * a 640x480 frame, the test's lenses), the worst centroid error in pixels
- * at 10 / 20 / 30 / 40 px, the moments' (relative), and the centroid's
- * offset from the image of the disc's centre at 40 px (what a point
- * model is off by), double:
+ * square of the disc's image times the distortion's curvature).  For BROWN,
+ * RATIONAL and FISHEYE the centroid includes both second-order terms, with
+ * the distortion's derivatives to third order (the radial factor's from its
+ * Taylor series, src/disc_lens.c).  RADIAL and WENG put their distortion on
+ * the observed pixel (vvs/camera.h): their centroid is the model's image of
+ * c with the distortion at the observed centroid, first order, and their
+ * moments are mapped by G^-1 J, G = d (ideal pixel) / d (observed pixel).
+ * Against the polygon of 4096 distorted boundary samples
+ * (test_distortion_bound: discs of 10-40 px, tilted 0-60 deg off the line
+ * of sight, from the centre to two corners of a 640x480 frame, the test's
+ * lenses), the worst centroid error in pixels at 10 / 20 / 30 / 40 px, the
+ * moments' (relative), and the centroid's offset from the image of the
+ * disc's centre at 40 px (what a point model is off by), double:
  *     BROWN (k1 = -0.21)      3.7e-6 5.9e-5 3.0e-4 9.5e-4 px, 9.3e-4; 0.62 px
- *     FISHEYE (k1 = 0.045)    0.045  0.18   0.41   0.72 px,  1.3e-3; 0.58 px
- *     RATIONAL (k1 0.35, k4 0.56) 0.037 0.15 0.33   0.59 px,  9.3e-4; 0.58 px
+ *     FISHEYE (k1 = 0.045)    3.1e-6 5.0e-5 2.5e-4 7.9e-4 px, 1.3e-3; 0.58 px
+ *     RATIONAL (k1 0.35, k4 0.56) 3.6e-6 5.7e-5 2.9e-4 9.2e-4 px, 9.3e-4; 0.58 px
+ *     RADIAL (Kd = -4e-7)     0.022  0.089  0.20   0.36 px,  6.5e-4; 0.67 px
+ *     WENG                    0.022  0.089  0.20   0.36 px,  6.4e-4; 0.68 px
  *     FISHEYE ~170 deg, to 75 deg off axis
- *                             0.30   1.2    2.7    4.7 px,   0.058;  1.36 px
- * (float within 1e-4 px of these; asserted: 2e-3 px / 2e-3, 1.0 px /
- * 3e-3, 0.8 px / 2e-3, 6 px / 0.08).  Under FISHEYE and RATIONAL the
- * first-order centroid is thus off by as much as the offset the disc
- * model exists to remove (1.0-1.25 times it on the test lenses, 3.5 times
- * on the wide fisheye): until their second-order terms are in, their discs are no
- * better than centroids as points.  The interaction matrix is the
- * derivative of this whole model, the second-order terms included (their
- * derivatives in the centroid xc, in the moments Sigma through
- * d Sigma / d V, and in every distortion coefficient): exact for every
- * model, within 7e-9 (relative) of central differences in double, 4e-4 in
- * float (test_disc).
+ *                             4.8e-4 7.7e-3 0.039  0.125 px, 0.058;  1.36 px
+ * (float within 1e-4 px of these; asserted: 2e-3 px / 2e-3 (fisheye
+ * 3e-3), 0.5 px / 2e-3 for RADIAL and WENG, 0.2 px / 0.08 for the wide
+ * fisheye, where the terms of third order and up are what is left).
+ * Under RADIAL and WENG the first-order centroid is off by half the offset
+ * the disc model removes: prefer BROWN for circle grids.  The interaction
+ * matrix is the derivative of this whole model, the second-order terms
+ * included (their derivatives in the centroid xc, in the moments Sigma
+ * through d Sigma / d V, and in every distortion coefficient): exact for
+ * every model, within 7e-9 (relative) of central differences in double,
+ * 4e-4 in float (test_disc).
  *
  * Residual.  The solvers use the centroid: e = c_pix - img, pixels, two
  * components like a point, so points and discs mix with one weight and the

@@ -40,18 +40,25 @@
 /* The distortion approximation against the distorted polygon
  * (test_distortion_bound: discs 10-40 px, tilts 0-60 deg, centre to
  * corners), centroid in pixels and moments relative, per lens; measured
- * (double) brown 9.6e-4 px / 9.3e-4, fisheye 0.72 px / 1.3e-3, rational
- * 0.61 px / 9.3e-4, the ~170-degree fisheye to 75 deg off axis 4.8 px /
- * 0.060: BROWN is second order, FISHEYE and RATIONAL first order, whose
- * error is as large as the centroid offset the disc model removes. */
+ * (double, float within 1e-4 px) brown 9.5e-4 px / 9.3e-4, fisheye
+ * 7.9e-4 px / 1.3e-3, rational 9.2e-4 px / 9.3e-4, radial 0.36 px /
+ * 6.5e-4, weng 0.36 px / 6.4e-4, the ~170-degree fisheye to 75 deg off
+ * axis 0.125 px / 0.058: BROWN, FISHEYE and RATIONAL are second order,
+ * RADIAL and WENG first order (their error is half the centroid offset the
+ * disc model removes). */
 #define DIST_C_BROWN 2e-3
 #define DIST_MU_BROWN 2e-3
-#define DIST_C_FISHEYE 1.0
+#define DIST_C_FISHEYE 2e-3
 #define DIST_MU_FISHEYE 3e-3
-#define DIST_C_RATIONAL 0.8
+#define DIST_C_RATIONAL 2e-3
 #define DIST_MU_RATIONAL 2e-3
-#define DIST_C_WIDE 6.0
+#define DIST_C_RADIAL 0.5
+#define DIST_MU_RADIAL 2e-3
+#define DIST_C_WENG 0.5
+#define DIST_MU_WENG 2e-3
+#define DIST_C_WIDE 0.2
 #define DIST_MU_WIDE 0.08
+#define NSWEEP 6 /* lenses of test_distortion_bound */
 #define WIDE_FMAX 0.8 /* the wide fisheye's sweep: this fraction of the way to the corners */
 #define DET_C_RMS_PX 0.02    /* detector centroids against the exact ellipse, rendered, no noise */
 #define DET_MU_REL 0.05      /* detector moments against exact + blur^2, relative */
@@ -64,6 +71,7 @@
 #endif
 #define E2E_SEEDS 4
 #define E2E_SEEDS_SHORT 2 /* VVS_TEST_SHORT=1 (sanitizers, qemu): the first two draws, same bounds */
+#define E2E_SEEDS_FISHEYE 2 /* the fisheye lens's draws (not under VVS_TEST_SHORT=1) */
 #define BIAS_MIN_PX 0.05    /* the test discs' centroid offset is real: at least this */
 #define TEST_PI 3.14159265358979323846
 #define NB 4096             /* boundary samples of the reference polygon */
@@ -260,6 +268,8 @@ static sweep distortion_sweep(const vvs_camera *cam, double fmax)
                         disc_reference(cam, &P, &d, &rf);
                         d.radius = (vvs_real)(r * diam[s] / mu_diameter(rf.mu));
                         disc_reference(cam, &P, &d, &rf);
+                        d.img.x = (vvs_real)rf.cx; /* the observed centroid (RADIAL, WENG) */
+                        d.img.y = (vvs_real)rf.cy;
                         assert_int_equal(vvs_disc_project(cam, &P, &d, &el, NULL), VVS_OK);
                         w.cd[s] = tu_worst(w.cd[s], hypot((double)el.c.x - rf.cx, (double)el.c.y - rf.cy));
                         w.c = tu_worst(w.c, w.cd[s]);
@@ -274,22 +284,26 @@ static sweep distortion_sweep(const vvs_camera *cam, double fmax)
     return w;
 }
 
-/* Distortion: the model (BROWN second order, FISHEYE and RATIONAL first
- * order: vvs/disc.h) against the polygon of the distorted boundary, the
- * test's lenses (tu_camera) and the ~170-degree fisheye of the demo scene
- * out to 0.8 of the way to its corners (75 deg off the axis). */
+/* Distortion: the model (BROWN, FISHEYE and RATIONAL second order, RADIAL
+ * and WENG first order: vvs/disc.h) against the polygon of the distorted
+ * boundary, the test's lenses (tu_camera) and the ~170-degree fisheye of
+ * the demo scene out to 0.8 of the way to its corners (75 deg off the
+ * axis). */
 static void test_distortion_bound(void **state)
 {
-    static const double c_bound[4] = {DIST_C_BROWN, DIST_C_FISHEYE, DIST_C_RATIONAL, DIST_C_WIDE};
-    static const double mu_bound[4] = {DIST_MU_BROWN, DIST_MU_FISHEYE, DIST_MU_RATIONAL, DIST_MU_WIDE};
-    static const char *name[4] = {"brown", "fisheye", "rational", "fisheye ~170 deg"};
+    static const double c_bound[NSWEEP] = {DIST_C_BROWN, DIST_C_FISHEYE, DIST_C_RATIONAL,
+                                           DIST_C_RADIAL, DIST_C_WENG, DIST_C_WIDE};
+    static const double mu_bound[NSWEEP] = {DIST_MU_BROWN, DIST_MU_FISHEYE, DIST_MU_RATIONAL,
+                                            DIST_MU_RADIAL, DIST_MU_WENG, DIST_MU_WIDE};
+    static const vvs_model m[NSWEEP - 1] = {VVS_MODEL_BROWN, VVS_MODEL_FISHEYE, VVS_MODEL_RATIONAL,
+                                            VVS_MODEL_RADIAL, VVS_MODEL_WENG};
+    static const char *name[NSWEEP] = {"brown", "fisheye", "rational", "radial", "weng", "fisheye ~170 deg"};
     int32_t l;
     (void)state;
-    for (l = 0; l < 4; l++) {
+    for (l = 0; l < NSWEEP; l++) {
         vvs_camera cam;
         sweep w;
-        if (l < 3) {
-            static const vvs_model m[3] = {VVS_MODEL_BROWN, VVS_MODEL_FISHEYE, VVS_MODEL_RATIONAL};
+        if (l < NSWEEP - 1) {
             tu_camera(m[l], &cam);
         } else {
             vvs_scene_opts o;
@@ -299,7 +313,7 @@ static void test_distortion_bound(void **state)
             o.height = 480;
             vvs_scene_truth_camera(&o, &cam);
         }
-        w = distortion_sweep(&cam, l < 3 ? 1.0 : WIDE_FMAX);
+        w = distortion_sweep(&cam, l < NSWEEP - 1 ? 1.0 : WIDE_FMAX);
         print_message("%s lens, discs of %.1f-%.1f px, tilts 0-60 deg, centre to corners: centroid within "
                       "%.2e px of the distorted polygon's, moments within %.2e (relative); centroid "
                       "offset from the projected centre up to %.3f px; centroid at 10 / 20 / 30 / 40 px: "
@@ -918,7 +932,7 @@ static void print_err(const char *name, const calib_err *e)
 /* One noise draw (seed) of the issue's check: the chessboard's, the
  * centroids' and the discs' errors; the worst pose translation under the
  * true camera of each. */
-static void rendered_once(uint64_t seed, calib_err e[3], double pose_mm[3], double *rms)
+static void rendered_once(vvs_model model, uint64_t seed, calib_err e[3], double pose_mm[3], double *rms)
 {
     static vvs_point cb[NV][NPT];
     vvs_camera cam, ccb, pt, dc;
@@ -932,7 +946,7 @@ static void rendered_once(uint64_t seed, calib_err e[3], double pose_mm[3], doub
     tb.rows = ROWS;
     tb.cols = COLS;
     tb.spacing = (vvs_real)SPACING;
-    tu_camera(VVS_MODEL_BROWN, &cam);
+    tu_camera(model, &cam);
     for (v = 0; v < NV; v++) {
         vvs_image im = frame();
         g_truth[v] = sweep_pose(v);
@@ -953,12 +967,12 @@ static void rendered_once(uint64_t seed, calib_err e[3], double pose_mm[3], doub
         views[v].n = NPT;
     }
     memset(&ccb, 0, sizeof ccb);
-    ccb.model = VVS_MODEL_BROWN;
+    ccb.model = model;
     ccb.width = IMG_W;
     ccb.height = IMG_H;
     assert_int_equal(vvs_calibrate(&ccb, views, NV, NULL, g_cwork, VVS_CALIB_WORK_LEN(NV), pcb, NULL, NULL),
                      VVS_OK);
-    calib_both(VVS_MODEL_BROWN, &pt, &dc, ppt, pdc, &rep);
+    calib_both(model, &pt, &dc, ppt, pdc, &rep);
     *rms = (double)rep.err.rms_px;
     e[0] = calib_error(&cam, &ccb, pcb);
     e[1] = calib_error(&cam, &pt, ppt);
@@ -980,26 +994,24 @@ static void rendered_once(uint64_t seed, calib_err e[3], double pose_mm[3], doub
     }
 }
 
-/* The issue's check: the same ten views (tilts 0-60 deg, Brown lens, noise
- * 2 grey levels, blur 0.7 px) of a 9x6 circle grid (25 mm, r = s/3) and of
- * a 9x6 chessboard (25 mm squares), each detected and calibrated: the
- * circle grid as points (its centroids), as discs, and the chessboard; the
- * errors averaged over E2E_SEEDS noise draws (one draw is one sample of
- * each calibration's scatter). */
-static void test_rendered_calibration(void **state)
+/* The issue's check on one lens (the test's Brown or fisheye lens): the
+ * same ten views (tilts 0-60 deg, noise 2 grey levels, blur 0.7 px) of a
+ * 9x6 circle grid (25 mm, r = s/3) and of a 9x6 chessboard (25 mm
+ * squares), each detected and calibrated: the circle grid as points (its
+ * centroids), as discs, and the chessboard; the errors averaged over
+ * `seeds` noise draws (one draw is one sample of each calibration's
+ * scatter). */
+static void rendered_lens(vvs_model model, int32_t seeds)
 {
     static const char *const names[3] = {"chessboard", "circle grid as points", "circle grid as discs"};
     calib_err mean[3];
     double pose_mm[3] = {0, 0, 0}, rms = 0;
-    const char *sh = getenv("VVS_TEST_SHORT");
-    const int32_t seeds = sh && sh[0] == '1' ? E2E_SEEDS_SHORT : E2E_SEEDS;
     int32_t sd, i;
-    (void)state;
     memset(mean, 0, sizeof mean);
     for (sd = 0; sd < seeds; sd++) {
         calib_err e[3];
         double pm[3], r;
-        rendered_once((uint64_t)sd, e, pm, &r);
+        rendered_once(model, (uint64_t)sd, e, pm, &r);
         rms += r / seeds;
         for (i = 0; i < 3; i++) {
             mean[i].k_px += e[i].k_px / seeds;
@@ -1009,9 +1021,9 @@ static void test_rendered_calibration(void **state)
             pose_mm[i] += pm[i] / seeds;
         }
     }
-    print_message("rendered, 10 views, tilts 0-60 deg, brown lens, noise %.0f, blur 0.7, 9x6 at 25 mm, "
-                  "mean over %d noise draws (reprojection RMS of the discs %.4f px):\n", E2E_NOISE,
-                  (int)seeds, rms);
+    print_message("rendered, 10 views, tilts 0-60 deg, %s lens, noise %.0f, blur 0.7, 9x6 at 25 mm, "
+                  "mean over %d noise draws (reprojection RMS of the discs %.4f px):\n",
+                  vvs_model_name(model), E2E_NOISE, (int)seeds, rms);
     for (i = 0; i < 3; i++)
         print_err(names[i], &mean[i]);
     print_message("  pose under the true camera, worst translation: chessboard %.3f mm, centroids "
@@ -1021,6 +1033,20 @@ static void test_rendered_calibration(void **state)
     assert_true(mean[2].trans_mm <= tu_worst(E2E_VS_CB * mean[0].trans_mm, E2E_MM_FLOOR));
     assert_true(pose_mm[2] <= tu_worst(E2E_VS_CB * pose_mm[0], E2E_MM_FLOOR));
     assert_true(mean[2].k_px < mean[1].k_px); /* the bias gone */
+}
+
+/* The Brown lens over E2E_SEEDS draws, the fisheye lens over
+ * E2E_SEEDS_FISHEYE (VVS_TEST_SHORT=1, sanitizers and qemu: the first
+ * E2E_SEEDS_SHORT draws of the Brown lens, no fisheye: the host stages run
+ * it in double and float). */
+static void test_rendered_calibration(void **state)
+{
+    const char *sh = getenv("VVS_TEST_SHORT");
+    const int shrt = sh && sh[0] == '1';
+    (void)state;
+    rendered_lens(VVS_MODEL_BROWN, shrt ? E2E_SEEDS_SHORT : E2E_SEEDS);
+    if (!shrt)
+        rendered_lens(VVS_MODEL_FISHEYE, E2E_SEEDS_FISHEYE);
 }
 
 int main(void)
