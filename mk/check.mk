@@ -11,11 +11,14 @@
 # What each stage needs is installed by the first (deps): the groups of
 # mk/deps.mk that the suite uses.  On a fresh Debian 12 machine (root, make,
 # a C compiler) the whole suite must stay under 45 minutes on 2 cores.
-# host-clang-float is not in the list: san-clang-float builds the same
-# configuration (clang, float, -O2 -Werror) and runs every test under the
-# sanitizers, and host-gcc-float runs the float sweeps whole; run it with
-# `make check-stage-host-clang-float`.
-CHECK_STAGES ?= deps host-gcc-double host-gcc-float host-clang-double \
+# host-clang-float and host-clang-double are not in the list: san-clang-float
+# builds every layer with clang (float, -O2 -Werror) and runs every test
+# under the sanitizers, lint compiles the core with clang's warnings in both
+# precisions (clang-tidy, warnings as errors), and the gcc stages run the
+# sweeps whole in both precisions; run them with
+# `make check-stage-host-clang-double` / `-float`.  (host-clang-double took
+# 2 min 24 s of the 48 min 20 s of a pristine-root run at af216e3.)
+CHECK_STAGES ?= deps host-gcc-double host-gcc-float \
   san-gcc-double san-clang-float demo build-stamp noheap ports-headers \
   fuzz-replay fuzz-short lint cross-aarch64-double cross-aarch64-float cross-armhf-double \
   tool-aarch64 firmware footprint install

@@ -53,13 +53,16 @@ CROSS_TIMEOUT ?= 900
 #              float, a Raspberry Pi class board's): most of their time is
 #              the renderer's frames (qemu-user, aarch64 double, thinned:
 #              test_track 179 s, test_render 74 s, test_render_effects 33 s,
-#              test_source 26 s), while the core arithmetic they use is
-#              checked in every configuration by the other tests.
+#              test_source 26 s; test_disc 474 s on armhf double, its
+#              rendered calibration and distortion sweep, where the other
+#              22 tests of that stage take 110 s together), while the core
+#              arithmetic they use is checked in every configuration by the
+#              other tests.
 # test_v4l2 runs: its real-syscall case ioctl()s /dev/null, which qemu-user
 # answers with ENOSYS (it does not translate V4L2 ioctls) where a kernel says
 # ENOTTY; the port maps both to VVS_ERR_UNSUPPORTED.
 CROSS_SKIP ?= test_detect_chessboard test_detect_circles
-CROSS_ONCE ?= test_track test_render test_render_effects test_source
+CROSS_ONCE ?= test_track test_render test_render_effects test_source test_disc
 CROSS_ONCE_IN ?= build/aarch64-float
 CROSS_ARMHF_REALS ?= double
 # $(call cross_test_c,builddir): the C unit tests of that cross build

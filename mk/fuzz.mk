@@ -64,25 +64,30 @@ $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DIR)/libfuzzvvs.a
 
 fuzz-build: $(FUZZ_BIN)
 
-# One line per target: libFuzzer's "Done N runs in S second(s)" and the corpus size;
-# every target runs, then any finding fails the goal.
-fuzz: fuzz-build
-	@failed=""; for t in $(FUZZ_RUN); do \
-	  seeds=tests/fuzz/corpus/$$t; \
-	  case $$t in detect_chessboard) seeds="$(FUZZ_SEEDS_detect_chessboard)" o="$(FUZZ_OPTS_detect_chessboard)";; \
-	    detect_circles) seeds="$(FUZZ_SEEDS_detect_circles)" o="$(FUZZ_OPTS_detect_circles)";; \
-	    *) o="$(FUZZ_OPTS)";; esac; \
-	  dict=""; [ -f tests/fuzz/$$t.dict ] && dict="-dict=tests/fuzz/$$t.dict"; \
-	  mkdir -p $(FUZZ_DIR)/corpus_$$t; \
-	  if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_TIME) $$o $$dict \
-	      -artifact_prefix=$(FUZZ_DIR)/crash_$$t- $(FUZZ_DIR)/corpus_$$t $$seeds \
-	      > $(FUZZ_DIR)/$$t.log 2>&1; then \
-	    tail -n 60 $(FUZZ_DIR)/$$t.log; echo "fuzz $$t: FAILED (log $(FUZZ_DIR)/$$t.log)"; \
-	    failed="$$failed $$t"; continue; \
-	  fi; \
-	  echo "fuzz $$t: $$(grep -a '^Done' $(FUZZ_DIR)/$$t.log | tail -n 1), corpus $$(ls $(FUZZ_DIR)/corpus_$$t | wc -l) files"; \
-	done; \
-	[ -z "$$failed" ] || { echo "fuzz: findings in:$$failed"; exit 1; }
+# One line per target: libFuzzer's "Done N runs in S second(s)" and the corpus size.
+# The targets run side by side under -j (fuzz-short in `make check`: 2 at a
+# time on 2 cores, each its FUZZ_TIME of wall clock); every target runs, a
+# finding leaves $(FUZZ_DIR)/failed_<target>, and any such file fails the goal.
+FUZZ_RUNS = $(addprefix fuzz-run-,$(FUZZ_RUN))
+.PHONY: $(FUZZ_RUNS)
+fuzz: $(FUZZ_RUNS)
+	@failed=$$(cd $(FUZZ_DIR) && ls failed_* 2>/dev/null | sed 's/^failed_//' | tr '\n' ' '); \
+	[ -z "$$failed" ] || { echo "fuzz: findings in: $$failed"; exit 1; }
+
+$(FUZZ_RUNS): fuzz-run-%: $(FUZZ_DIR)/fuzz_%
+	@t=$*; rm -f $(FUZZ_DIR)/failed_$$t; seeds=tests/fuzz/corpus/$$t; \
+	case $$t in detect_chessboard) seeds="$(FUZZ_SEEDS_detect_chessboard)" o="$(FUZZ_OPTS_detect_chessboard)";; \
+	  detect_circles) seeds="$(FUZZ_SEEDS_detect_circles)" o="$(FUZZ_OPTS_detect_circles)";; \
+	  *) o="$(FUZZ_OPTS)";; esac; \
+	dict=""; [ -f tests/fuzz/$$t.dict ] && dict="-dict=tests/fuzz/$$t.dict"; \
+	mkdir -p $(FUZZ_DIR)/corpus_$$t; \
+	if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_TIME) $$o $$dict \
+	    -artifact_prefix=$(FUZZ_DIR)/crash_$$t- $(FUZZ_DIR)/corpus_$$t $$seeds \
+	    > $(FUZZ_DIR)/$$t.log 2>&1; then \
+	  tail -n 60 $(FUZZ_DIR)/$$t.log; echo "fuzz $$t: FAILED (log $(FUZZ_DIR)/$$t.log)"; \
+	  touch $(FUZZ_DIR)/failed_$$t; exit 0; \
+	fi; \
+	echo "fuzz $$t: $$(grep -a '^Done' $(FUZZ_DIR)/$$t.log | tail -n 1), corpus $$(ls $(FUZZ_DIR)/corpus_$$t | wc -l) files"
 
 fuzz-short:
 	$(MAKE) --no-print-directory fuzz FUZZ_TIME=$(FUZZ_SHORT_TIME)
