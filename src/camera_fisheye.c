@@ -18,8 +18,8 @@
 
 #define SERIES_R2 VVS_R(1e-2) /* r^2 below which a and b use their series */
 #define SERIES_TERMS 10       /* (1e-2)^10: far below the precision */
-#define SERIES_HI_R2 VVS_R(0.25) /* the same for the second and third derivatives */
-#define SERIES_HI_TERMS 34       /* 0.25^31 C(34, 3) / 69: below double's precision */
+#define SERIES_HI_R2 VVS_R(0.05) /* the same for the second and third derivatives */
+#define SERIES_HI_TERMS 16       /* 0.05^14 C(17, 3) / 35: below double's precision */
 #define FOLD_SLOPE VVS_R(1e-3) /* d theta_d / d theta at the edge of validity */
 #define FOLD_STEPS 64
 #define NEWTON_ITERS 80
@@ -30,24 +30,31 @@
  * with w = 1 / (1 + u): a' = (w - a) / (2 u), a'' = (-w^2 - 3 a') / (2 u)
  * and a''' = (2 w^3 - 5 a'') / (2 u), which cancel for small u; there the
  * series c[j] = sum_k (-1)^k C(k, j) u^(k - j) / (2k + 1) is used (orders
- * 0 and 1 below SERIES_R2, orders 2 and 3 below SERIES_HI_R2). */
+ * 0 and 1 below SERIES_R2, orders 2 and 3 below SERIES_HI_R2, above which
+ * the closed form loses at most about SERIES_HI_R2^-2 = 400 ulps of c[3]). */
 void vvs__fisheye_atan_series(vvs_real u, int32_t n, vvs_real c[4])
 {
-    int series_lo = u < SERIES_R2, series_hi = u < SERIES_HI_R2;
-    int32_t j, k;
-    for (j = 0; j <= n; j++) {
-        int32_t terms = j < 2 ? SERIES_TERMS : SERIES_HI_TERMS;
-        vvs_real s = VVS_R(0.0);
-        if (!(j < 2 ? series_lo : series_hi))
-            continue;
-        for (k = terms; k >= j; k--) {
-            vvs_real sign = (k & 1) ? VVS_R(-1.0) : VVS_R(1.0), binom = VVS_R(1.0);
-            int32_t i;
-            for (i = 0; i < j; i++)
-                binom = binom * (vvs_real)(k - i) / (vvs_real)(i + 1);
-            s = s * u + sign * binom / (vvs_real)(2 * k + 1);
+    int series_lo = u < SERIES_R2, series_hi = n >= 2 && u < SERIES_HI_R2;
+    if (series_lo || series_hi) {
+        int32_t k, terms = series_hi ? SERIES_HI_TERMS : SERIES_TERMS;
+        vvs_real s[4] = {VVS_R(0.0), VVS_R(0.0), VVS_R(0.0), VVS_R(0.0)};
+        for (k = terms; k >= 0; k--) { /* Horner, every order at once */
+            vvs_real fk = (vvs_real)k, d = (vvs_real)(2 * k + 1);
+            vvs_real sign = (k & 1) ? VVS_R(-1.0) : VVS_R(1.0);
+            s[0] = s[0] * u + sign / d;
+            if (k >= 1)
+                s[1] = s[1] * u + sign * fk / d;
+            if (k >= 2 && series_hi)
+                s[2] = s[2] * u + sign * (fk * (fk - VVS_R(1.0)) * VVS_R(0.5)) / d;
+            if (k >= 3 && series_hi)
+                s[3] = s[3] * u + sign * (fk * (fk - VVS_R(1.0)) * (fk - VVS_R(2.0)) / VVS_R(6.0)) / d;
         }
-        c[j] = s;
+        c[0] = s[0];
+        c[1] = s[1];
+        if (n >= 2) {
+            c[2] = s[2];
+            c[3] = s[3];
+        }
     }
     if (!series_lo) {
         vvs_real r = vvs__sqrt(u), th = vvs__atan2(r, VVS_R(1.0));

@@ -79,11 +79,12 @@ static void ser_poly(const vvs_real *q, int32_t n, const vvs_real s[NS], vvs_rea
 /* The index in dk of radial_series of BROWN's and RATIONAL's k1 k2 k3. */
 static int32_t num_coef(int32_t j) { return j < 2 ? j : VVS_P_K3 - VVS_P_K1; }
 
-/* k's series at u into k and, for coefficient VVS_P_K1 + i, d k / d p_i's
- * into dk[i] (zero for the tangential p1, p2); returns the coefficients'
- * count.  m is BROWN, RATIONAL or FISHEYE. */
+/* k's series at u into k and, when dk is not NULL, for coefficient
+ * VVS_P_K1 + i the series of d k / d p_i into dk[i] (zero for the
+ * tangential p1, p2); returns the coefficients' count.  m is BROWN,
+ * RATIONAL or FISHEYE. */
 static int32_t radial_series(vvs_model m, const vvs_real *p, vvs_real u, vvs_real k[NS],
-                             vvs_real dk[MAX_COEF][NS])
+                             vvs_real (*dk)[NS])
 {
     const vvs_real U[NS] = {u, VVS_R(1.0), VVS_R(0.0), VVS_R(0.0)};
     int32_t i, j, nc, rational;
@@ -94,29 +95,33 @@ static int32_t radial_series(vvs_model m, const vvs_real *p, vvs_real u, vvs_rea
         ser_mul(t, U, t); /* theta^2 = u a^2 */
         ser_poly(q, 5, t, k);
         ser_mul(k, A, k);
-        ser_mul(A, t, dk[0]); /* d k / d k_i = a t^i */
-        for (i = 1; i < 4; i++)
-            ser_mul(dk[i - 1], t, dk[i]);
+        if (dk) {
+            ser_mul(A, t, dk[0]); /* d k / d k_i = a t^i */
+            for (i = 1; i < 4; i++)
+                ser_mul(dk[i - 1], t, dk[i]);
+        }
         return 4;
     }
     rational = VVS__MODEL_BUILT(VVS_MODEL_RATIONAL) && m == VVS_MODEL_RATIONAL;
     nc = rational ? MAX_COEF : 5;
-    for (i = 0; i < nc; i++)
-        for (j = 0; j < NS; j++)
-            dk[i][j] = VVS_R(0.0);
     {
         vvs_real num[4] = {VVS_R(1.0), p[VVS_P_K1], p[VVS_P_K2], p[VVS_P_K3]};
         ser_poly(num, 4, U, k);
     }
-    for (j = 0; j < NS; j++) /* k1 k2 k3: u, u^2, u^3 */
-        dk[num_coef(0)][j] = U[j];
-    for (j = 1; j < 3; j++)
-        ser_mul(dk[num_coef(j - 1)], U, dk[num_coef(j)]);
+    if (dk) {
+        for (i = 0; i < nc; i++)
+            for (j = 0; j < NS; j++)
+                dk[i][j] = VVS_R(0.0);
+        for (j = 0; j < NS; j++) /* k1 k2 k3: u, u^2, u^3 */
+            dk[num_coef(0)][j] = U[j];
+        for (j = 1; j < 3; j++)
+            ser_mul(dk[num_coef(j - 1)], U, dk[num_coef(j)]);
+    }
     if (rational) {
         vvs_real dq[4] = {VVS_R(1.0), p[VVS_P_K4], p[VVS_P_K5], p[VVS_P_K6]}, den[NS];
         ser_poly(dq, 4, U, den);
         ser_div(k, den, k);
-        for (j = 0; j < 3; j++) { /* k1 k2 k3: u^j / den; k4 k5 k6: -k u^j / den */
+        for (j = 0; dk && j < 3; j++) { /* k1 k2 k3: u^j / den; k4 k5 k6: -k u^j / den */
             vvs_real *n = dk[num_coef(j)], *d = dk[VVS_P_K4 - VVS_P_K1 + j];
             ser_div(n, den, n);
             ser_mul(k, n, d);
@@ -231,12 +236,13 @@ static void pose_rows(const shift *c, const vvs__disc_img *im, const vvs_real *p
 }
 
 /* dp: the model's columns at xc plus the terms': for px, py the terms
- * themselves, for a distortion coefficient its jet's change of s */
+ * themselves, for a distortion coefficient its jet's change of s (dk, nc:
+ * radial_series's) */
 static void param_cols(const shift *c, const vvs__disc_img *im, vvs_model m, const vvs_real *p,
-                       const vvs_real s[2], vvs_real dp[2][VVS_CAM_MAX_PARAMS])
+                       const vvs_real s[2], const vvs_real (*dk)[NS], int32_t nc,
+                       vvs_real dp[2][VVS_CAM_MAX_PARAMS])
 {
-    vvs_real k[NS], dk[MAX_COEF][NS];
-    int32_t nc = radial_series(m, p, im->xc.x * im->xc.x + im->xc.y * im->xc.y, k, dk), j;
+    int32_t j;
     dp[0][VVS_P_PX] += s[0];
     dp[1][VVS_P_PY] += s[1];
     for (j = 0; j < nc; j++) {
@@ -257,9 +263,10 @@ void vvs__disc_lens(const vvs_camera *cam, const vvs__disc_img *im, vvs_vec2 *pi
     const vvs_real *p = cam->p;
     const int tang = cam->model != VVS_MODEL_FISHEYE;
     vvs_real k[NS], dk[MAX_COEF][NS], s[2] = {VVS_R(0.0), VVS_R(0.0)}, det;
+    int32_t nc;
     shift c;
-    vvs__project_model(cam, &im->xc, NULL, pix, dxn, dp);
-    (void)radial_series(cam->model, p, im->xc.x * im->xc.x + im->xc.y * im->xc.y, k, dk);
+    vvs__project_model(cam, &im->xc, &im->xc, pix, dxn, dp); /* obs: read by RADIAL, WENG only */
+    nc = radial_series(cam->model, p, im->xc.x * im->xc.x + im->xc.y * im->xc.y, k, dp ? dk : NULL);
     lens_jet(k, tang ? p[VVS_P_P1] : VVS_R(0.0), tang ? p[VVS_P_P2] : VVS_R(0.0), im->xc.x, im->xc.y,
              &c.J);
     det = c.J.a[0] * c.J.a[2] - c.J.a[1] * c.J.a[1];
@@ -275,5 +282,5 @@ void vvs__disc_lens(const vvs_camera *cam, const vvs__disc_img *im, vvs_vec2 *pi
     if (jv)
         pose_rows(&c, im, p, jv);
     if (dp)
-        param_cols(&c, im, cam->model, p, s, dp);
+        param_cols(&c, im, cam->model, p, s, (const vvs_real(*)[NS])dk, nc, dp);
 }
