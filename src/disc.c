@@ -159,7 +159,8 @@ void vvs__disc_pixel(const vvs_camera *cam, const vvs__disc_img *im, const vvs_v
         return;
     }
     {
-        vvs_real lp[2][VVS_CAM_MAX_PARAMS], (*q)[VVS_CAM_MAX_PARAMS] = dp ? dp : lp;
+        const int on_obs = cam->model == VVS_MODEL_RADIAL || cam->model == VVS_MODEL_WENG;
+        vvs_real lp[2][VVS_CAM_MAX_PARAMS], (*q)[VVS_CAM_MAX_PARAMS] = dp ? dp : (on_obs ? lp : NULL);
         vvs__project_model(cam, &im->xc, obs, pix, dxn, q);
         if (jv) {
             int32_t i, j;
@@ -167,7 +168,7 @@ void vvs__disc_pixel(const vvs_camera *cam, const vvs__disc_img *im, const vvs_v
                 for (j = 0; j < 6; j++)
                     jv[i][j] = dxn[i][0] * im->L[0][j] + dxn[i][1] * im->L[1][j];
         }
-        if (cam->model == VVS_MODEL_RADIAL || cam->model == VVS_MODEL_WENG)
+        if (on_obs && q)
             observed_map(q, dxn);
     }
 }
